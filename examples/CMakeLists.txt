@@ -1,0 +1,21 @@
+# Thin programs over the library. The C3D codec is here, not in include/: the library has no I/O.
+file(GLOB gapless_c3d_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c3d/*.cpp)
+if(gapless_c3d_sources)
+  add_library(gapless_c3d STATIC ${gapless_c3d_sources})
+  target_include_directories(gapless_c3d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(gapless_c3d PUBLIC gapless::gapless)
+endif()
+
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3 QUIET)
+file(GLOB gapless_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(CLI11_FOUND AND nlohmann_json_FOUND AND TARGET gapless_c3d AND gapless_cli_sources)
+  add_executable(gapless-cli ${gapless_cli_sources})
+  set_target_properties(gapless-cli PROPERTIES OUTPUT_NAME gapless)
+  target_link_libraries(gapless-cli PRIVATE gapless_c3d CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+  add_executable(gapless-demo-clip demo/make_demo_clip.cpp)
+  target_link_libraries(gapless-demo-clip PRIVATE gapless_c3d)
+elseif(GAPLESS_BUILD_EXAMPLES)
+  message(STATUS "gapless: the CLI needs CLI11 and nlohmann_json (Debian libcli11-dev nlohmann-json3-dev)")
+endif()

@@ -1,0 +1,9 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// gapless core: the clip container, time base, units, gap map and errors.
+
+#include "gapless/core/clip.hpp"
+#include "gapless/core/error.hpp"
+#include "gapless/core/gaps.hpp"
+#include "gapless/core/units.hpp"

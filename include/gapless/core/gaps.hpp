@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// The gap map: where markers are missing, and a per-marker quality report like the one
+/// Vicon Nexus shows in its trajectory quality tab.
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+
+namespace gapless {
+
+/// Where a gap sits in its marker's trajectory.
+enum class gap_kind {
+  interior, ///< valid samples on both sides
+  leading,  ///< starts at row 0, valid samples after it
+  trailing, ///< ends at the last row, valid samples before it
+  whole     ///< the marker has no valid sample at all
+};
+
+constexpr const char* to_string(gap_kind k) noexcept {
+  switch (k) {
+  case gap_kind::interior: return "interior";
+  case gap_kind::leading: return "leading";
+  case gap_kind::trailing: return "trailing";
+  case gap_kind::whole: return "whole";
+  }
+  return "interior";
+}
+
+/// A half-open run of rows [begin, end) in which a marker is missing.
+struct gap {
+  index begin = 0;
+  index end = 0;
+  gap_kind kind = gap_kind::interior;
+
+  index size() const noexcept { return end - begin; }
+  friend bool operator==(const gap&, const gap&) = default;
+};
+
+namespace detail {
+/// Gaps of a sequence of `n` rows given a predicate "row r is missing".
+template <class IsMissing>
+std::vector<gap> find_gaps_by(index n, IsMissing&& missing) {
+  std::vector<gap> gaps;
+  index r = 0;
+  while (r < n) {
+    if (!missing(r)) {
+      ++r;
+      continue;
+    }
+    const index begin = r;
+    while (r < n && missing(r)) ++r;
+    gap_kind kind = gap_kind::interior;
+    if (begin == 0 && r == n)
+      kind = gap_kind::whole;
+    else if (begin == 0)
+      kind = gap_kind::leading;
+    else if (r == n)
+      kind = gap_kind::trailing;
+    gaps.push_back({begin, r, kind});
+  }
+  return gaps;
+}
+} // namespace detail
+
+/// Gaps (NaN runs) of one channel.
+template <std::floating_point Real>
+std::vector<gap> find_gaps(std::span<const Real> channel) {
+  return detail::find_gaps_by(static_cast<index>(channel.size()),
+                              [&](index r) { return std::isnan(channel[static_cast<std::size_t>(r)]); });
+}
+
+/// Gaps of marker `m`: rows where any of its coordinates is NaN. O(frames).
+template <std::floating_point Real>
+std::vector<gap> find_gaps(const clip<Real>& c, index m) {
+  const auto x = c.channel_span(m, axis::x), y = c.channel_span(m, axis::y), z = c.channel_span(m, axis::z);
+  return detail::find_gaps_by(c.frames(), [&](index r) {
+    const auto i = static_cast<std::size_t>(r);
+    return std::isnan(x[i]) || std::isnan(y[i]) || std::isnan(z[i]);
+  });
+}
+
+/// One row of the gap report.
+struct marker_gap_summary {
+  std::string marker;
+  index gaps = 0;           ///< number of gaps of any kind
+  index interior_gaps = 0;  ///< gaps with valid samples on both sides
+  index missing_frames = 0; ///< frames in all gaps
+  index longest_gap = 0;    ///< frames in the longest gap
+  index valid_frames = 0;
+};
+
+/// Per-marker gap statistics of a clip, in marker order.
+struct gap_report {
+  index frames = 0;
+  std::vector<marker_gap_summary> markers;
+
+  index total_missing() const noexcept {
+    index n = 0;
+    for (const auto& m : markers) n += m.missing_frames;
+    return n;
+  }
+  index total_gaps() const noexcept {
+    index n = 0;
+    for (const auto& m : markers) n += m.gaps;
+    return n;
+  }
+  /// Fraction of marker-frames that are gaps.
+  double missing_fraction() const noexcept {
+    const double all = static_cast<double>(frames) * static_cast<double>(markers.size());
+    return all > 0 ? static_cast<double>(total_missing()) / all : 0.0;
+  }
+};
+
+/// The gap report of a clip. O(frames × markers).
+template <std::floating_point Real>
+gap_report report_gaps(const clip<Real>& c) {
+  gap_report report;
+  report.frames = c.frames();
+  report.markers.reserve(static_cast<std::size_t>(c.markers()));
+  for (index m = 0; m < c.markers(); ++m) {
+    marker_gap_summary s;
+    s.marker = c.marker_name(m);
+    for (const gap& g : find_gaps(c, m)) {
+      ++s.gaps;
+      if (g.kind == gap_kind::interior) ++s.interior_gaps;
+      s.missing_frames += g.size();
+      s.longest_gap = std::max(s.longest_gap, g.size());
+    }
+    s.valid_frames = c.frames() - s.missing_frames;
+    report.markers.push_back(std::move(s));
+  }
+  return report;
+}
+
+} // namespace gapless

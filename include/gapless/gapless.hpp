@@ -1,0 +1,6 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Everything in gapless.
+
+#include "gapless/core.hpp"

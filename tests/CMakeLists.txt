@@ -1,0 +1,41 @@
+find_package(doctest REQUIRED)
+
+# The real recordings live beside the project, never inside it. Tests that need them skip
+# visibly (doctest's "skipped" count and a message) when the folder is absent.
+set(GAPLESS_C3D_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/c3d" CACHE PATH
+    "Folder of the shared real C3D recordings used by the tests")
+
+add_library(gapless_test_main OBJECT test_main.cpp)
+target_link_libraries(gapless_test_main PUBLIC gapless::gapless doctest::doctest)
+
+# One executable per *_test.cpp, so ctest runs them in parallel and names failures by file.
+file(GLOB gapless_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source IN LISTS gapless_test_sources)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE gapless_test_main gapless::gapless doctest::doctest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+  target_compile_definitions(${name} PRIVATE GAPLESS_C3D_DATA_DIR="${GAPLESS_C3D_DATA_DIR}")
+  if(TARGET gapless_c3d)
+    target_link_libraries(${name} PRIVATE gapless_c3d)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+# CLI tests: shell scripts run against the built tool.
+if(TARGET gapless-cli)
+  file(GLOB gapless_cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.sh)
+  foreach(script IN LISTS gapless_cli_tests)
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:gapless-cli> $<TARGET_FILE:gapless-demo-clip>
+             ${GAPLESS_C3D_DATA_DIR})
+  endforeach()
+endif()
+
+# A consumer project that find_package(gapless)s this build tree.
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/package ${CMAKE_CURRENT_BINARY_DIR}/package
+    --build-generator ${CMAKE_GENERATOR}
+    --build-options -Dgapless_DIR=${PROJECT_BINARY_DIR} -DCMAKE_BUILD_TYPE=Release
+    --test-command package_consumer)

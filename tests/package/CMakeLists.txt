@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.23)
+project(gapless_package_consumer LANGUAGES CXX)
+find_package(gapless REQUIRED)
+add_executable(package_consumer main.cpp)
+target_link_libraries(package_consumer PRIVATE gapless::gapless)
