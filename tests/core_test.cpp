@@ -11,7 +11,7 @@
 using gapless::axis;
 using gapless::clip;
 using gapless::gap_kind;
-using Index = gapless::index; // not `using gapless::index`: POSIX declares a function ::index
+using Index = gapless::index_type;
 
 namespace {
 template <class Real>

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file
-/// Everything in gapless.
+/// Everything in gapless. (Indices are `gapless::index_type`, Eigen's signed index: not
+/// `index`, which POSIX already declares as a function in the global namespace.)
 
 #include "gapless/core.hpp"
+#include "gapless/interp.hpp"
+#include "gapless/fill.hpp"

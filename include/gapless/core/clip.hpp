@@ -22,7 +22,7 @@
 
 namespace gapless {
 
-using index = Eigen::Index;
+using index_type = Eigen::Index;
 
 /// The three coordinates of a marker.
 enum class axis : int { x = 0, y = 1, z = 2 };
@@ -57,12 +57,12 @@ public:
   clip() = default;
 
   /// A clip of `frames` frames, every sample a gap.
-  clip(std::vector<std::string> marker_names, index frames, time_base time = {})
+  clip(std::vector<std::string> marker_names, index_type frames, time_base time = {})
       : names_(std::move(marker_names)), time_(time) {
     detail::expects(frames >= 0, [&] { return "clip: frame count " + std::to_string(frames) + " is negative"; });
     check_time_base(time_);
     index_names();
-    data_.setConstant(frames, 3 * static_cast<index>(names_.size()), std::numeric_limits<Real>::quiet_NaN());
+    data_.setConstant(frames, 3 * static_cast<index_type>(names_.size()), std::numeric_limits<Real>::quiet_NaN());
   }
 
   /// A clip over existing samples: `data` is frames × (3·markers), column 3m+a = marker m, axis a.
@@ -70,36 +70,36 @@ public:
       : names_(std::move(marker_names)), data_(std::move(data)), time_(time) {
     check_time_base(time_);
     index_names();
-    detail::expects(data_.cols() == 3 * static_cast<index>(names_.size()), [&] {
+    detail::expects(data_.cols() == 3 * static_cast<index_type>(names_.size()), [&] {
       return "clip: data has " + std::to_string(data_.cols()) + " columns but " + std::to_string(names_.size()) +
              " markers need " + std::to_string(3 * names_.size());
     });
   }
 
   // --- shape and metadata -------------------------------------------------------------------
-  index frames() const noexcept { return data_.rows(); }
-  index markers() const noexcept { return static_cast<index>(names_.size()); }
+  index_type frames() const noexcept { return data_.rows(); }
+  index_type markers() const noexcept { return static_cast<index_type>(names_.size()); }
   const time_base& time() const noexcept { return time_; }
   double rate() const noexcept { return time_.rate_hz; }
   long first_frame() const noexcept { return time_.first_frame; }
   /// The recording's frame number of row `row` (for messages and reports).
-  long frame_number(index row) const noexcept { return time_.first_frame + static_cast<long>(row); }
+  long frame_number(index_type row) const noexcept { return time_.first_frame + static_cast<long>(row); }
   /// Seconds of row `row` from the start of the clip.
-  double seconds(index row) const noexcept { return static_cast<double>(row) / time_.rate_hz; }
+  double seconds(index_type row) const noexcept { return static_cast<double>(row) / time_.rate_hz; }
 
   const std::vector<std::string>& marker_names() const noexcept { return names_; }
-  const std::string& marker_name(index m) const {
+  const std::string& marker_name(index_type m) const {
     check_marker(m);
     return names_[static_cast<std::size_t>(m)];
   }
   /// The index of marker `name`, or nothing.
-  std::optional<index> find_marker(std::string_view name) const {
+  std::optional<index_type> find_marker(std::string_view name) const {
     auto it = lookup_.find(std::string(name));
     if (it == lookup_.end()) return std::nullopt;
     return it->second;
   }
   /// The index of marker `name`; throws, listing the markers there are, when it is absent.
-  index marker_index(std::string_view name) const {
+  index_type marker_index(std::string_view name) const {
     if (auto m = find_marker(name)) return *m;
     std::string known;
     for (std::size_t i = 0; i < names_.size() && i < 12; ++i) known += (i ? ", " : "") + names_[i];
@@ -107,7 +107,7 @@ public:
     detail::fail("no marker named \"" + std::string(name) + "\" in the clip; markers: " + known);
   }
   /// Renames marker `m`; the new name must not belong to another marker.
-  void rename_marker(index m, std::string name) {
+  void rename_marker(index_type m, std::string name) {
     check_marker(m);
     if (auto other = find_marker(name); other && *other != m)
       detail::fail("cannot rename marker \"" + names_[static_cast<std::size_t>(m)] + "\" to \"" + name +
@@ -122,34 +122,34 @@ public:
   const matrix& data() const noexcept { return data_; }
 
   /// frames × 3 block of marker `m`.
-  auto marker(index m) { check_marker(m); return data_.middleCols(3 * m, 3); }
-  auto marker(index m) const { check_marker(m); return data_.middleCols(3 * m, 3); }
+  auto marker(index_type m) { check_marker(m); return data_.middleCols(3 * m, 3); }
+  auto marker(index_type m) const { check_marker(m); return data_.middleCols(3 * m, 3); }
   auto marker(std::string_view name) { return marker(marker_index(name)); }
   auto marker(std::string_view name) const { return marker(marker_index(name)); }
 
   /// One channel (marker `m`, axis `a`): a contiguous column of `frames()` samples.
-  auto channel(index m, axis a) { check_marker(m); return data_.col(3 * m + static_cast<int>(a)); }
-  auto channel(index m, axis a) const { check_marker(m); return data_.col(3 * m + static_cast<int>(a)); }
+  auto channel(index_type m, axis a) { check_marker(m); return data_.col(3 * m + static_cast<int>(a)); }
+  auto channel(index_type m, axis a) const { check_marker(m); return data_.col(3 * m + static_cast<int>(a)); }
   /// The channel as a span, for code that is not Eigen.
-  std::span<Real> channel_span(index m, axis a) {
+  std::span<Real> channel_span(index_type m, axis a) {
     check_marker(m);
     return {data_.data() + (3 * m + static_cast<int>(a)) * frames(), static_cast<std::size_t>(frames())};
   }
-  std::span<const Real> channel_span(index m, axis a) const {
+  std::span<const Real> channel_span(index_type m, axis a) const {
     check_marker(m);
     return {data_.data() + (3 * m + static_cast<int>(a)) * frames(), static_cast<std::size_t>(frames())};
   }
 
   /// Rows [begin, end) of every channel.
-  auto frame_range(index begin, index end) { check_range(begin, end); return data_.middleRows(begin, end - begin); }
-  auto frame_range(index begin, index end) const { check_range(begin, end); return data_.middleRows(begin, end - begin); }
+  auto frame_range(index_type begin, index_type end) { check_range(begin, end); return data_.middleRows(begin, end - begin); }
+  auto frame_range(index_type begin, index_type end) const { check_range(begin, end); return data_.middleRows(begin, end - begin); }
 
-  point position(index row, index m) const {
+  point position(index_type row, index_type m) const {
     check_marker(m);
     check_row(row);
     return point(data_(row, 3 * m), data_(row, 3 * m + 1), data_(row, 3 * m + 2));
   }
-  void set_position(index row, index m, const point& p) {
+  void set_position(index_type row, index_type m, const point& p) {
     check_marker(m);
     check_row(row);
     data_(row, 3 * m) = p.x();
@@ -157,25 +157,25 @@ public:
     data_(row, 3 * m + 2) = p.z();
   }
   /// True when marker `m` has no valid position at row `row` (any coordinate NaN).
-  bool is_gap(index row, index m) const {
+  bool is_gap(index_type row, index_type m) const {
     check_marker(m);
     check_row(row);
     return std::isnan(data_(row, 3 * m)) || std::isnan(data_(row, 3 * m + 1)) || std::isnan(data_(row, 3 * m + 2));
   }
-  void set_gap(index row, index m) { set_position(row, m, point::Constant(std::numeric_limits<Real>::quiet_NaN())); }
+  void set_gap(index_type row, index_type m) { set_position(row, m, point::Constant(std::numeric_limits<Real>::quiet_NaN())); }
 
   // --- new clips from this one --------------------------------------------------------------
   /// Rows [begin, end) as a clip of their own; its first frame number follows.
-  clip sub_clip(index begin, index end) const {
+  clip sub_clip(index_type begin, index_type end) const {
     check_range(begin, end);
     return clip(names_, matrix(data_.middleRows(begin, end - begin)),
                 time_base{time_.rate_hz, time_.first_frame + static_cast<long>(begin)});
   }
   /// The named markers, in the order given.
   clip select_markers(std::span<const std::string> wanted) const {
-    matrix out(frames(), 3 * static_cast<index>(wanted.size()));
+    matrix out(frames(), 3 * static_cast<index_type>(wanted.size()));
     for (std::size_t i = 0; i < wanted.size(); ++i)
-      out.middleCols(3 * static_cast<index>(i), 3) = data_.middleCols(3 * marker_index(wanted[i]), 3);
+      out.middleCols(3 * static_cast<index_type>(i), 3) = data_.middleCols(3 * marker_index(wanted[i]), 3);
     return clip(std::vector<std::string>(wanted.begin(), wanted.end()), std::move(out), time_);
   }
   clip select_markers(std::initializer_list<std::string> wanted) const {
@@ -192,10 +192,10 @@ public:
       return "append_frames: the other clip has " + std::to_string(other.markers()) + " markers, this one " +
              std::to_string(markers());
     });
-    const index old_rows = frames();
+    const index_type old_rows = frames();
     matrix grown(old_rows + other.frames(), data_.cols());
     grown.topRows(old_rows) = data_;
-    for (index m = 0; m < markers(); ++m)
+    for (index_type m = 0; m < markers(); ++m)
       grown.block(old_rows, 3 * m, other.frames(), 3) =
           other.data_.middleCols(3 * other.marker_index(names_[static_cast<std::size_t>(m)]), 3);
     data_ = std::move(grown);
@@ -206,7 +206,7 @@ public:
         a.data_.cols() != b.data_.cols())
       return false;
     // NaN gaps compare equal to NaN gaps: equality is "same samples, same gaps".
-    for (index i = 0; i < a.data_.size(); ++i) {
+    for (index_type i = 0; i < a.data_.size(); ++i) {
       const Real x = a.data_.data()[i], y = b.data_.data()[i];
       if (!(x == y || (std::isnan(x) && std::isnan(y)))) return false;
     }
@@ -222,24 +222,24 @@ private:
     lookup_.clear();
     lookup_.reserve(names_.size());
     for (std::size_t i = 0; i < names_.size(); ++i) {
-      auto [it, inserted] = lookup_.emplace(names_[i], static_cast<index>(i));
+      auto [it, inserted] = lookup_.emplace(names_[i], static_cast<index_type>(i));
       if (!inserted)
         detail::fail("clip: marker name \"" + names_[i] + "\" is used twice (markers " +
                      std::to_string(it->second) + " and " + std::to_string(i) + "); names must be unique");
     }
   }
-  void check_marker(index m) const {
+  void check_marker(index_type m) const {
     detail::expects(m >= 0 && m < markers(), [&] {
       return "marker index " + std::to_string(m) + " is out of range; the clip has " + std::to_string(markers()) +
              " markers";
     });
   }
-  void check_row(index row) const {
+  void check_row(index_type row) const {
     detail::expects(row >= 0 && row < frames(), [&] {
       return "row " + std::to_string(row) + " is out of range; the clip has " + std::to_string(frames()) + " frames";
     });
   }
-  void check_range(index begin, index end) const {
+  void check_range(index_type begin, index_type end) const {
     detail::expects(0 <= begin && begin <= end && end <= frames(), [&] {
       return "frame range [" + std::to_string(begin) + ", " + std::to_string(end) + ") is not inside [0, " +
              std::to_string(frames()) + ")";
@@ -247,7 +247,7 @@ private:
   }
 
   std::vector<std::string> names_;
-  std::unordered_map<std::string, index> lookup_;
+  std::unordered_map<std::string, index_type> lookup_;
   matrix data_;
   time_base time_;
 };

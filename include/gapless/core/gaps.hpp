@@ -35,26 +35,26 @@ constexpr const char* to_string(gap_kind k) noexcept {
 
 /// A half-open run of rows [begin, end) in which a marker is missing.
 struct gap {
-  index begin = 0;
-  index end = 0;
+  index_type begin = 0;
+  index_type end = 0;
   gap_kind kind = gap_kind::interior;
 
-  index size() const noexcept { return end - begin; }
+  index_type size() const noexcept { return end - begin; }
   friend bool operator==(const gap&, const gap&) = default;
 };
 
 namespace detail {
 /// Gaps of a sequence of `n` rows given a predicate "row r is missing".
 template <class IsMissing>
-std::vector<gap> find_gaps_by(index n, IsMissing&& missing) {
+std::vector<gap> find_gaps_by(index_type n, IsMissing&& missing) {
   std::vector<gap> gaps;
-  index r = 0;
+  index_type r = 0;
   while (r < n) {
     if (!missing(r)) {
       ++r;
       continue;
     }
-    const index begin = r;
+    const index_type begin = r;
     while (r < n && missing(r)) ++r;
     gap_kind kind = gap_kind::interior;
     if (begin == 0 && r == n)
@@ -72,15 +72,15 @@ std::vector<gap> find_gaps_by(index n, IsMissing&& missing) {
 /// Gaps (NaN runs) of one channel.
 template <std::floating_point Real>
 std::vector<gap> find_gaps(std::span<const Real> channel) {
-  return detail::find_gaps_by(static_cast<index>(channel.size()),
-                              [&](index r) { return std::isnan(channel[static_cast<std::size_t>(r)]); });
+  return detail::find_gaps_by(static_cast<index_type>(channel.size()),
+                              [&](index_type r) { return std::isnan(channel[static_cast<std::size_t>(r)]); });
 }
 
 /// Gaps of marker `m`: rows where any of its coordinates is NaN. O(frames).
 template <std::floating_point Real>
-std::vector<gap> find_gaps(const clip<Real>& c, index m) {
+std::vector<gap> find_gaps(const clip<Real>& c, index_type m) {
   const auto x = c.channel_span(m, axis::x), y = c.channel_span(m, axis::y), z = c.channel_span(m, axis::z);
-  return detail::find_gaps_by(c.frames(), [&](index r) {
+  return detail::find_gaps_by(c.frames(), [&](index_type r) {
     const auto i = static_cast<std::size_t>(r);
     return std::isnan(x[i]) || std::isnan(y[i]) || std::isnan(z[i]);
   });
@@ -89,25 +89,25 @@ std::vector<gap> find_gaps(const clip<Real>& c, index m) {
 /// One row of the gap report.
 struct marker_gap_summary {
   std::string marker;
-  index gaps = 0;           ///< number of gaps of any kind
-  index interior_gaps = 0;  ///< gaps with valid samples on both sides
-  index missing_frames = 0; ///< frames in all gaps
-  index longest_gap = 0;    ///< frames in the longest gap
-  index valid_frames = 0;
+  index_type gaps = 0;           ///< number of gaps of any kind
+  index_type interior_gaps = 0;  ///< gaps with valid samples on both sides
+  index_type missing_frames = 0; ///< frames in all gaps
+  index_type longest_gap = 0;    ///< frames in the longest gap
+  index_type valid_frames = 0;
 };
 
 /// Per-marker gap statistics of a clip, in marker order.
 struct gap_report {
-  index frames = 0;
+  index_type frames = 0;
   std::vector<marker_gap_summary> markers;
 
-  index total_missing() const noexcept {
-    index n = 0;
+  index_type total_missing() const noexcept {
+    index_type n = 0;
     for (const auto& m : markers) n += m.missing_frames;
     return n;
   }
-  index total_gaps() const noexcept {
-    index n = 0;
+  index_type total_gaps() const noexcept {
+    index_type n = 0;
     for (const auto& m : markers) n += m.gaps;
     return n;
   }
@@ -124,7 +124,7 @@ gap_report report_gaps(const clip<Real>& c) {
   gap_report report;
   report.frames = c.frames();
   report.markers.reserve(static_cast<std::size_t>(c.markers()));
-  for (index m = 0; m < c.markers(); ++m) {
+  for (index_type m = 0; m < c.markers(); ++m) {
     marker_gap_summary s;
     s.marker = c.marker_name(m);
     for (const gap& g : find_gaps(c, m)) {

@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// gapless fill: gap filling of whole clips.
+
+#include "gapless/fill/channelwise.hpp"
+#include "gapless/fill/report.hpp"
