@@ -1,0 +1,1074 @@
+// SPDX-License-Identifier: MIT
+// The C3D codec: decoding and encoding per "The C3D File Format User Guide" (c3d.org).
+#include "c3d/c3d.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <set>
+#include <system_error>
+#include <unordered_map>
+#include <utility>
+
+namespace gapless::c3d {
+
+namespace {
+
+constexpr std::uint64_t block_bytes = 512;
+constexpr std::uint8_t data_format_key = 0x50; // 'P': frames of 3D points + analog samples
+constexpr std::uint16_t event_label_key = 12345;
+constexpr int max_header_events = 18;
+
+std::string trim_right(std::string s) {
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
+  return s;
+}
+std::string trim(std::string s) {
+  s = trim_right(std::move(s));
+  std::size_t i = 0;
+  while (i < s.size() && (s[i] == ' ' || s[i] == '\0')) ++i;
+  return s.substr(i);
+}
+
+// --- float formats ---------------------------------------------------------------------------
+
+float ieee_from_bits(std::uint32_t bits) noexcept { return std::bit_cast<float>(bits); }
+
+/// VAX F-float as stored by DEC files: two little-endian 16-bit words, the first holding sign,
+/// 8-bit exponent (bias 128, mantissa 0.1f) and the top 7 mantissa bits. value = 1.f · 2^(e−129).
+float vax_to_float(std::uint8_t b0, std::uint8_t b1, std::uint8_t b2, std::uint8_t b3) noexcept {
+  const std::uint32_t high = std::uint32_t(b0) | (std::uint32_t(b1) << 8);
+  const std::uint32_t low = std::uint32_t(b2) | (std::uint32_t(b3) << 8);
+  const std::uint32_t sign = high >> 15;
+  const std::uint32_t exponent = (high >> 7) & 0xffu;
+  const std::uint32_t mantissa = ((high & 0x7fu) << 16) | low;
+  if (exponent == 0) // zero, or the VAX "reserved operand" when the sign is set
+    return sign ? std::numeric_limits<float>::quiet_NaN() : 0.0f;
+  if (exponent > 2) return ieee_from_bits((sign << 31) | ((exponent - 2) << 23) | mantissa);
+  const double magnitude = std::ldexp(1.0 + double(mantissa) / 8388608.0, int(exponent) - 129);
+  return static_cast<float>(sign ? -magnitude : magnitude);
+}
+
+// --- reading ---------------------------------------------------------------------------------
+
+/// Bounds-checked access to the file's bytes in the file's processor format.
+struct byte_source {
+  std::span<const std::byte> bytes;
+  std::string_view name;
+  processor_type processor = processor_type::intel;
+
+  std::uint64_t size() const noexcept { return bytes.size(); }
+
+  [[noreturn]] void fail(std::uint64_t offset, const std::string& what) const { throw format_error(name, offset, what); }
+
+  /// Throws unless [offset, offset + count) lies inside the file.
+  void need(std::uint64_t offset, std::uint64_t count, std::string_view what) const {
+    if (offset > size() || count > size() - offset)
+      fail(offset, std::string(what) + " needs " + std::to_string(count) + " bytes but the file ends at byte " +
+                       std::to_string(size()));
+  }
+
+  std::uint8_t u8(std::uint64_t o) const noexcept { return std::to_integer<std::uint8_t>(bytes[o]); }
+  std::int8_t i8(std::uint64_t o) const noexcept { return static_cast<std::int8_t>(u8(o)); }
+  std::uint16_t u16(std::uint64_t o) const noexcept {
+    const std::uint16_t a = u8(o), b = u8(o + 1);
+    return processor == processor_type::mips ? std::uint16_t((a << 8) | b) : std::uint16_t(a | (b << 8));
+  }
+  std::int16_t i16(std::uint64_t o) const noexcept { return static_cast<std::int16_t>(u16(o)); }
+  float f32(std::uint64_t o) const noexcept {
+    const std::uint8_t b0 = u8(o), b1 = u8(o + 1), b2 = u8(o + 2), b3 = u8(o + 3);
+    switch (processor) {
+    case processor_type::dec: return vax_to_float(b0, b1, b2, b3);
+    case processor_type::mips:
+      return ieee_from_bits((std::uint32_t(b0) << 24) | (std::uint32_t(b1) << 16) | (std::uint32_t(b2) << 8) | b3);
+    case processor_type::intel: break;
+    }
+    return ieee_from_bits(std::uint32_t(b0) | (std::uint32_t(b1) << 8) | (std::uint32_t(b2) << 16) |
+                          (std::uint32_t(b3) << 24));
+  }
+};
+
+std::string quoted(std::string_view group_name, std::string_view name) {
+  return std::string(group_name) + ":" + std::string(name);
+}
+
+/// Reads a description whose length byte would sit at `pos`, inside an entry ending at `end`.
+std::string read_description(const byte_source& src, std::uint64_t pos, std::uint64_t end, const std::string& what,
+                             std::vector<std::string>& warnings) {
+  if (pos >= end) {
+    warnings.push_back(what + ": the description-length byte is missing (the next entry starts right after the data); "
+                              "description taken as empty");
+    return {};
+  }
+  std::uint64_t length = src.u8(pos);
+  const std::uint64_t room = end - pos - 1;
+  if (length > room) {
+    warnings.push_back(what + ": description of " + std::to_string(length) + " bytes cut to the " +
+                       std::to_string(room) + " bytes before the next entry");
+    length = room;
+  }
+  std::string text(length, ' ');
+  for (std::uint64_t i = 0; i < length; ++i) text[i] = static_cast<char>(src.u8(pos + 1 + i));
+  return text;
+}
+
+void parse_parameters(const byte_source& src, std::uint64_t start, recording& rec) {
+  std::uint64_t p = start;
+  while (true) {
+    if (p >= src.size()) src.fail(p, "the parameter section ends at the end of the file without a terminator");
+    src.need(p, 2, "a parameter-section entry");
+    const std::int8_t name_length = src.i8(p);
+    const std::int8_t id = src.i8(p + 1);
+    if (name_length == 0) break; // terminator
+    if (id == 0) {
+      rec.warnings.push_back("parameter section: entry at byte " + std::to_string(p) +
+                             " has group id 0; taken as the end of the section");
+      break;
+    }
+    const std::uint64_t n = static_cast<std::uint64_t>(name_length < 0 ? -name_length : name_length);
+    src.need(p + 2, n + 2, "the name and offset of a parameter-section entry");
+    std::string name(n, ' ');
+    for (std::uint64_t i = 0; i < n; ++i) name[i] = static_cast<char>(src.u8(p + 2 + i));
+    const std::uint64_t q = p + 2 + n; // the offset word
+    const std::uint16_t offset = src.u16(q);
+    const bool last = offset == 0;
+    const std::uint64_t end = last ? src.size() : q + offset;
+    if (end > src.size())
+      src.fail(q, "entry \"" + name + "\" points to its successor at byte " + std::to_string(end) +
+                      ", past the end of the file (" + std::to_string(src.size()) + " bytes)");
+    if (id < 0) {
+      group g;
+      g.id = -int(id);
+      g.name = name;
+      g.locked = name_length < 0;
+      g.description = read_description(src, q + 2, end, "group " + name, rec.warnings);
+      rec.groups.push_back(std::move(g));
+    } else {
+      parameter prm;
+      prm.group_id = id;
+      prm.name = name;
+      prm.locked = name_length < 0;
+      std::uint64_t pos = q + 2;
+      if (pos + 2 > end) src.fail(pos, "parameter \"" + name + "\" ends before its type and dimension bytes");
+      const std::int8_t type = src.i8(pos);
+      if (type != -1 && type != 1 && type != 2 && type != 4)
+        src.fail(pos, "parameter \"" + name + "\" has type byte " + std::to_string(type) + "; expected -1, 1, 2 or 4");
+      prm.type = static_cast<parameter_type>(type);
+      const std::uint64_t dims = src.u8(pos + 1);
+      pos += 2;
+      if (dims > end - pos) src.fail(pos, "parameter \"" + name + "\" has more dimension bytes than the entry holds");
+      const std::uint64_t room = end - pos - dims;
+      for (std::uint64_t d = 0; d < dims; ++d) prm.dimensions.push_back(src.u8(pos + d));
+      // The element count, saturated just above `room` so the product cannot overflow.
+      std::uint64_t count = 1;
+      if (std::find(prm.dimensions.begin(), prm.dimensions.end(), 0) != prm.dimensions.end())
+        count = 0;
+      else
+        for (int dim : prm.dimensions) count = std::min(count * static_cast<std::uint64_t>(dim), room + 1);
+      pos += dims;
+      const std::uint64_t element = prm.element_size();
+      if (count > room || count * element > room)
+        src.fail(pos, "parameter \"" + name + "\" declares " + std::to_string(count) + " elements of " +
+                          std::to_string(element) + " bytes but only " + std::to_string(room) +
+                          " bytes remain before the next entry");
+      prm.data.resize(static_cast<std::size_t>(count * element));
+      for (std::uint64_t i = 0; i < count; ++i) {
+        const std::uint64_t at = pos + i * element;
+        std::uint8_t* out = prm.data.data() + i * element;
+        if (element == 1) {
+          out[0] = src.u8(at);
+        } else if (element == 2) {
+          const std::uint16_t v = src.u16(at);
+          out[0] = std::uint8_t(v & 0xffu);
+          out[1] = std::uint8_t(v >> 8);
+        } else {
+          const std::uint32_t v = std::bit_cast<std::uint32_t>(src.f32(at));
+          for (int b = 0; b < 4; ++b) out[b] = std::uint8_t((v >> (8 * b)) & 0xffu);
+        }
+      }
+      pos += count * element;
+      std::string where = "parameter " + name;
+      for (const group& g : rec.groups)
+        if (g.id == prm.group_id) {
+          where = "parameter " + g.name + ":" + name;
+          break;
+        }
+      prm.description = read_description(src, pos, end, where, rec.warnings);
+      rec.parameters.push_back(std::move(prm));
+    }
+    if (last) break;
+    p = end;
+  }
+  std::unordered_map<int, std::string> names;
+  for (const group& g : rec.groups) names.emplace(g.id, g.name);
+  for (parameter& prm : rec.parameters) {
+    if (auto it = names.find(prm.group_id); it != names.end())
+      prm.group = it->second;
+    else
+      rec.warnings.push_back("parameter " + prm.name + " refers to group id " + std::to_string(prm.group_id) +
+                             ", which the file does not define");
+  }
+}
+
+const parameter* find_in(const std::vector<parameter>& parameters, std::string_view group_name, std::string_view name) {
+  for (const parameter& p : parameters)
+    if (p.group == group_name && p.name == name) return &p;
+  return nullptr;
+}
+
+/// LABELS, LABELS2, LABELS3, ... of a group, concatenated.
+std::vector<std::string> numbered_strings(const std::vector<parameter>& parameters, std::string_view group_name,
+                                          std::string_view base) {
+  std::vector<std::string> out;
+  for (int k = 1;; ++k) {
+    const std::string name = k == 1 ? std::string(base) : std::string(base) + std::to_string(k);
+    const parameter* p = find_in(parameters, group_name, name);
+    if (!p) break;
+    for (auto& s : p->as_strings()) out.push_back(trim(std::move(s)));
+  }
+  return out;
+}
+
+/// Marker names for the clip: empty labels become POINTn, repeats get _2, _3, ...
+std::vector<std::string> unique_names(const std::vector<std::string>& labels, std::vector<std::string>* warnings) {
+  std::set<std::string> taken(labels.begin(), labels.end());
+  std::set<std::string> used;
+  std::vector<std::string> names;
+  names.reserve(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    std::string name = labels[i];
+    if (name.empty()) {
+      name = "POINT" + std::to_string(i + 1);
+      for (int k = 2; taken.count(name) || used.count(name); ++k) name = "POINT" + std::to_string(i + 1) + "_" + std::to_string(k);
+      if (warnings) warnings->push_back("point " + std::to_string(i + 1) + " has an empty label; named " + name);
+    } else if (used.count(name)) {
+      std::string candidate;
+      for (int k = 2;; ++k) {
+        candidate = name + "_" + std::to_string(k);
+        if (!taken.count(candidate) && !used.count(candidate)) break;
+      }
+      if (warnings)
+        warnings->push_back("point " + std::to_string(i + 1) + " repeats the label \"" + name + "\"; renamed " + candidate);
+      name = candidate;
+    }
+    used.insert(name);
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
+struct frame_range {
+  std::uint64_t first = 1;
+  std::uint64_t count = 0;
+  std::string source;
+};
+
+} // namespace
+
+// --- format_error, processor type ------------------------------------------------------------
+
+format_error::format_error(std::string_view file, std::uint64_t offset, std::string_view what)
+    : std::runtime_error(std::string(file) + ": byte " + std::to_string(offset) + ": " + std::string(what)),
+      file_(file), offset_(offset) {}
+
+std::string_view to_string(processor_type p) noexcept {
+  switch (p) {
+  case processor_type::intel: return "Intel";
+  case processor_type::dec: return "DEC";
+  case processor_type::mips: return "MIPS";
+  }
+  return "Intel";
+}
+
+// --- parameter -------------------------------------------------------------------------------
+
+std::size_t parameter::element_size() const noexcept {
+  const int t = static_cast<int>(type);
+  return static_cast<std::size_t>(t < 0 ? -t : t);
+}
+
+std::size_t parameter::element_count() const noexcept {
+  std::size_t n = 1;
+  for (int d : dimensions) n *= static_cast<std::size_t>(d);
+  return n;
+}
+
+std::vector<std::string> parameter::as_strings() const {
+  std::vector<std::string> out;
+  if (type != parameter_type::character) return out;
+  if (dimensions.empty()) {
+    if (!data.empty()) out.push_back(trim_right(std::string(1, static_cast<char>(data[0]))));
+    return out;
+  }
+  const std::size_t length = static_cast<std::size_t>(dimensions[0]);
+  if (length == 0) {
+    std::size_t count = 1;
+    for (std::size_t d = 1; d < dimensions.size(); ++d) count *= static_cast<std::size_t>(dimensions[d]);
+    out.assign(count, std::string());
+    return out;
+  }
+  for (std::size_t at = 0; at + length <= data.size(); at += length)
+    out.push_back(trim_right(std::string(reinterpret_cast<const char*>(data.data() + at), length)));
+  return out;
+}
+
+std::string parameter::as_string() const {
+  if (type != parameter_type::character) return {};
+  return trim_right(std::string(reinterpret_cast<const char*>(data.data()), data.size()));
+}
+
+std::vector<float> parameter::as_floats() const {
+  std::vector<float> out;
+  const std::size_t size = element_size(), n = data.size() / size;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* b = data.data() + i * size;
+    switch (type) {
+    case parameter_type::character:
+    case parameter_type::byte: out.push_back(float(b[0])); break;
+    case parameter_type::integer: out.push_back(float(std::int16_t(std::uint16_t(b[0] | (b[1] << 8))))); break;
+    case parameter_type::real:
+      out.push_back(ieee_from_bits(std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) |
+                                   (std::uint32_t(b[3]) << 24)));
+      break;
+    }
+  }
+  return out;
+}
+
+std::vector<std::int32_t> parameter::as_integers() const {
+  std::vector<std::int32_t> out;
+  if (type == parameter_type::real) {
+    for (float f : as_floats()) {
+      const double v = std::isnan(f) ? 0.0 : std::clamp(double(f), -2147483648.0, 2147483647.0);
+      out.push_back(static_cast<std::int32_t>(v));
+    }
+    return out;
+  }
+  for (float f : as_floats()) out.push_back(static_cast<std::int32_t>(f)); // exact for int16 and bytes
+  return out;
+}
+
+std::vector<std::uint32_t> parameter::as_unsigned() const {
+  std::vector<std::uint32_t> out;
+  if (type == parameter_type::integer) {
+    for (std::size_t i = 0; i + 1 < data.size(); i += 2) out.push_back(std::uint32_t(data[i] | (data[i + 1] << 8)));
+    return out;
+  }
+  for (std::int32_t v : as_integers()) out.push_back(v < 0 ? 0u : std::uint32_t(v));
+  return out;
+}
+
+parameter parameter::from_integers(std::string group_name, std::string name, std::vector<std::int16_t> values,
+                                   std::vector<int> dimensions) {
+  parameter p;
+  p.group = std::move(group_name);
+  p.name = std::move(name);
+  p.type = parameter_type::integer;
+  p.dimensions = std::move(dimensions);
+  detail::expects(p.element_count() == values.size(), [&] {
+    return "parameter " + p.name + ": " + std::to_string(values.size()) + " values for dimensions holding " +
+           std::to_string(p.element_count());
+  });
+  for (std::int16_t v : values) {
+    const auto u = static_cast<std::uint16_t>(v);
+    p.data.push_back(std::uint8_t(u & 0xffu));
+    p.data.push_back(std::uint8_t(u >> 8));
+  }
+  return p;
+}
+
+parameter parameter::from_floats(std::string group_name, std::string name, std::vector<float> values,
+                                 std::vector<int> dimensions) {
+  parameter p;
+  p.group = std::move(group_name);
+  p.name = std::move(name);
+  p.type = parameter_type::real;
+  p.dimensions = std::move(dimensions);
+  detail::expects(p.element_count() == values.size(), [&] {
+    return "parameter " + p.name + ": " + std::to_string(values.size()) + " values for dimensions holding " +
+           std::to_string(p.element_count());
+  });
+  for (float f : values) {
+    const auto u = std::bit_cast<std::uint32_t>(f);
+    for (int b = 0; b < 4; ++b) p.data.push_back(std::uint8_t((u >> (8 * b)) & 0xffu));
+  }
+  return p;
+}
+
+parameter parameter::from_strings(std::string group_name, std::string name, const std::vector<std::string>& values) {
+  parameter p;
+  p.group = std::move(group_name);
+  p.name = std::move(name);
+  p.type = parameter_type::character;
+  std::size_t length = 0;
+  for (const auto& v : values) length = std::max(length, v.size());
+  detail::expects(length <= 255 && values.size() <= 255, [&] {
+    return "parameter " + p.name + ": " + std::to_string(values.size()) + " strings of up to " +
+           std::to_string(length) + " characters do not fit dimension bytes (at most 255 each)";
+  });
+  p.dimensions = {static_cast<int>(length), static_cast<int>(values.size())};
+  for (const auto& v : values) {
+    for (char c : v) p.data.push_back(static_cast<std::uint8_t>(c));
+    p.data.insert(p.data.end(), length - v.size(), std::uint8_t(' '));
+  }
+  return p;
+}
+
+// --- recording -------------------------------------------------------------------------------
+
+const parameter* recording::find_parameter(std::string_view group_name, std::string_view name) const noexcept {
+  for (const parameter& p : parameters)
+    if (p.group == group_name && p.name == name) return &p;
+  return nullptr;
+}
+
+parameter* recording::find_parameter(std::string_view group_name, std::string_view name) noexcept {
+  for (parameter& p : parameters)
+    if (p.group == group_name && p.name == name) return &p;
+  return nullptr;
+}
+
+// --- read ------------------------------------------------------------------------------------
+
+recording read(std::span<const std::byte> bytes, std::string_view name_for_messages) {
+  byte_source src{bytes, name_for_messages};
+  recording rec;
+
+  src.need(0, block_bytes, "the header");
+  const std::uint8_t parameter_block = src.u8(0);
+  if (parameter_block == 0) src.fail(0, "the parameter-section pointer (header byte 1) is 0; expected a block number >= 2");
+  if (src.u8(1) != data_format_key)
+    rec.warnings.push_back("header byte 2 is " + std::to_string(src.u8(1)) + ", not 0x50 ('P'); read as 3D point data");
+  const std::uint64_t parameter_offset = (std::uint64_t(parameter_block) - 1) * block_bytes;
+  src.need(parameter_offset, 4, "the parameter-section header");
+  switch (src.u8(parameter_offset + 3)) {
+  case 84: src.processor = processor_type::intel; break;
+  case 85: src.processor = processor_type::dec; break;
+  case 86: src.processor = processor_type::mips; break;
+  default:
+    src.fail(parameter_offset + 3, "processor type byte is " + std::to_string(src.u8(parameter_offset + 3)) +
+                                       "; expected 84 (Intel), 85 (DEC) or 86 (MIPS)");
+  }
+  rec.processor = src.processor;
+
+  // Header words (1-based word n at byte 2(n-1)).
+  const std::uint32_t header_points = src.u16(2);
+  const std::uint32_t header_analog_words = src.u16(4);
+  const std::uint32_t header_first = src.u16(6);
+  const std::uint32_t header_last = src.u16(8);
+  rec.max_interpolation_gap = src.u16(10);
+  const float header_scale = src.f32(12);
+  const std::uint32_t header_data_start = src.u16(16);
+  const std::uint32_t header_analog_per_frame = src.u16(18);
+  const float header_rate = src.f32(20);
+  {
+    const int count = src.i16(300);
+    if (count < 0 || count > max_header_events)
+      rec.warnings.push_back("header event count " + std::to_string(count) + " is outside 0..18; events ignored");
+    else
+      for (int e = 0; e < count; ++e) {
+        event ev;
+        ev.time_seconds = src.f32(304 + 4u * unsigned(e));
+        ev.displayed = src.u8(376 + unsigned(e)) != 0;
+        std::string label(4, ' ');
+        for (unsigned c = 0; c < 4; ++c) label[c] = static_cast<char>(src.u8(396 + 4u * unsigned(e) + c));
+        ev.label = trim_right(std::move(label));
+        rec.events.push_back(std::move(ev));
+      }
+  }
+
+  parse_parameters(src, parameter_offset + 4, rec);
+
+  // Storage: the sign of POINT:SCALE (the header's copy when the parameter is missing).
+  float scale = header_scale;
+  if (const parameter* p = rec.find_parameter("POINT", "SCALE"); p && p->element_count() >= 1 && !p->data.empty()) {
+    const float s = p->as_floats().front();
+    if (std::isfinite(s) && s != 0) {
+      if ((s < 0) != (header_scale < 0))
+        rec.warnings.push_back("POINT:SCALE " + std::to_string(s) + " and the header scale " +
+                               std::to_string(header_scale) + " disagree in sign; POINT:SCALE used");
+      scale = s;
+    }
+  }
+  if (!std::isfinite(scale) || scale == 0)
+    src.fail(12, "the point scale (POINT:SCALE and header words 7-8) is " + std::to_string(scale) +
+                     "; expected a finite non-zero number");
+  rec.point_scale = scale;
+  const bool float_storage = scale < 0;
+  const float abs_scale = std::fabs(scale);
+
+  // Layout of a frame: from the header (it is what the data section was written with).
+  const std::uint32_t points = header_points;
+  if (const parameter* p = rec.find_parameter("POINT", "USED"); p && !p->data.empty() && p->as_unsigned().front() != points)
+    rec.warnings.push_back("POINT:USED is " + std::to_string(p->as_unsigned().front()) + " but the header says " +
+                           std::to_string(points) + " points; the header is used");
+
+  float rate = header_rate;
+  if (const parameter* p = rec.find_parameter("POINT", "RATE"); p && !p->data.empty()) {
+    const float r = p->as_floats().front();
+    if (std::isfinite(r) && r > 0) rate = r;
+  }
+  if (!(std::isfinite(rate) && rate > 0))
+    src.fail(20, "the point rate (POINT:RATE and header words 11-12) is " + std::to_string(rate) +
+                     "; expected a positive number");
+
+  std::uint32_t analog_per_frame = header_analog_per_frame;
+  if (header_analog_words > 0 && analog_per_frame == 0) {
+    if (const parameter* p = rec.find_parameter("ANALOG", "RATE"); p && !p->data.empty()) {
+      const double ratio = double(p->as_floats().front()) / double(rate);
+      if (ratio >= 1 && ratio <= 65535 && ratio == std::floor(ratio)) analog_per_frame = std::uint32_t(ratio);
+    }
+    if (analog_per_frame == 0)
+      src.fail(18, "the header has " + std::to_string(header_analog_words) +
+                       " analog words per frame but 0 samples per frame, and ANALOG:RATE / POINT:RATE is not a whole number");
+  }
+  if (analog_per_frame > 0 && header_analog_words % analog_per_frame != 0)
+    src.fail(4, "the header's " + std::to_string(header_analog_words) + " analog words per frame are not a multiple of its " +
+                    std::to_string(analog_per_frame) + " samples per frame");
+  const std::uint32_t channels = analog_per_frame > 0 ? header_analog_words / analog_per_frame : 0;
+  if (const parameter* p = rec.find_parameter("ANALOG", "USED"); p && !p->data.empty() && p->as_unsigned().front() != channels)
+    rec.warnings.push_back("ANALOG:USED is " + std::to_string(p->as_unsigned().front()) + " but the header gives " +
+                           std::to_string(channels) + " channels; the header is used");
+  rec.analog_per_frame = static_cast<int>(analog_per_frame);
+
+  const std::uint64_t word_bytes = float_storage ? 4 : 2;
+  const std::uint64_t frame_bytes = (4ull * points + header_analog_words) * word_bytes;
+
+  // Frame range candidates, in order of preference (c3d.org: TRIAL first, then POINT:FRAMES,
+  // then the header words 4-5).
+  std::vector<frame_range> ranges;
+  {
+    const parameter* start = rec.find_parameter("TRIAL", "ACTUAL_START_FIELD");
+    const parameter* stop = rec.find_parameter("TRIAL", "ACTUAL_END_FIELD");
+    if (start && stop && start->type == parameter_type::integer && stop->type == parameter_type::integer) {
+      const auto a = start->as_unsigned(), b = stop->as_unsigned();
+      if (a.size() >= 2 && b.size() >= 2) {
+        const std::uint64_t first = a[0] + (std::uint64_t(a[1]) << 16), last = b[0] + (std::uint64_t(b[1]) << 16);
+        if (last >= first) ranges.push_back({first, last - first + 1, "TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD"});
+      }
+    }
+    if (const parameter* p = rec.find_parameter("POINT", "FRAMES"); p && !p->data.empty())
+      ranges.push_back({header_first, p->as_unsigned().front(), "POINT:FRAMES"});
+    if (header_last >= header_first) ranges.push_back({header_first, header_last - header_first + 1, "header words 4-5"});
+  }
+  if (ranges.empty()) src.fail(6, "no frame count: header words 4-5 give first " + std::to_string(header_first) +
+                                      " > last " + std::to_string(header_last) + " and no POINT:FRAMES or TRIAL parameters");
+
+  // Data-start candidates: the header word 9, then POINT:DATA_START (read unsigned). A candidate
+  // must lie after the start of the parameter section.
+  std::vector<std::pair<std::uint64_t, std::string>> starts;
+  starts.emplace_back(header_data_start, "header word 9");
+  if (const parameter* p = rec.find_parameter("POINT", "DATA_START"); p && !p->data.empty())
+    starts.emplace_back(p->as_unsigned().front(), "POINT:DATA_START");
+  std::optional<std::pair<std::size_t, std::size_t>> chosen;
+  std::uint64_t first_valid_offset = 0;
+  bool any_valid_start = false;
+  for (std::size_t s = 0; s < starts.size() && !chosen; ++s) {
+    const std::uint64_t block = starts[s].first;
+    if (block <= parameter_block) continue;
+    const std::uint64_t offset = (block - 1) * block_bytes;
+    if (!any_valid_start) first_valid_offset = offset;
+    any_valid_start = true;
+    if (offset > src.size()) continue;
+    const std::uint64_t room = src.size() - offset;
+    for (std::size_t r = 0; r < ranges.size() && !chosen; ++r) {
+      if (frame_bytes == 0 || ranges[r].count <= room / frame_bytes) chosen = std::make_pair(s, r);
+    }
+  }
+  if (!any_valid_start)
+    src.fail(16, "neither the header (block " + std::to_string(header_data_start) + ") nor POINT:DATA_START points to a data block after the parameter section (block " +
+                     std::to_string(parameter_block) + ")");
+  if (!chosen)
+    src.fail(first_valid_offset, "the data section (" + std::to_string(ranges.front().count) + " frames of " +
+                                     std::to_string(frame_bytes) + " bytes from " + ranges.front().source +
+                                     ") runs past the end of the file (" + std::to_string(src.size()) + " bytes)");
+  const auto [start_index, range_index] = *chosen;
+  for (std::size_t s = 0; s < starts.size(); ++s)
+    if (s != start_index && starts[s].first != starts[start_index].first)
+      rec.warnings.push_back(starts[s].second + " says the data starts at block " + std::to_string(starts[s].first) +
+                             ", " + starts[start_index].second + " says block " +
+                             std::to_string(starts[start_index].first) + "; " + starts[start_index].second +
+                             " is used (it is after the parameters and the data fits the file)");
+  const frame_range range = ranges[range_index];
+  for (std::size_t r = 0; r < ranges.size(); ++r)
+    if (r != range_index && ranges[r].count != range.count)
+      rec.warnings.push_back(ranges[r].source + " gives " + std::to_string(ranges[r].count) + " frames, " + range.source +
+                             " gives " + std::to_string(range.count) + "; " + range.source + " is used");
+  const std::uint64_t data_offset = (starts[start_index].first - 1) * block_bytes;
+  const auto frames = static_cast<Eigen::Index>(range.count);
+
+  // Units.
+  rec.units = length_unit::millimetre;
+  if (const parameter* p = rec.find_parameter("POINT", "UNITS"); p && p->type == parameter_type::character) {
+    const std::string text = trim(p->as_string());
+    if (!text.empty()) {
+      try {
+        rec.units = parse_length_unit(text);
+      } catch (const gapless::invalid_argument&) {
+        rec.warnings.push_back("POINT:UNITS \"" + text + "\" is not a known length unit; millimetres assumed");
+      }
+    }
+  }
+  const double mm_per_unit = millimetres_per(rec.units);
+
+  // Labels and descriptions.
+  rec.labels = numbered_strings(rec.parameters, "POINT", "LABELS");
+  if (rec.labels.size() < points && points > 0)
+    rec.warnings.push_back("POINT:LABELS names " + std::to_string(rec.labels.size()) + " of " + std::to_string(points) +
+                           " points; the others are named POINTn");
+  rec.labels.resize(points);
+  rec.descriptions = numbered_strings(rec.parameters, "POINT", "DESCRIPTIONS");
+  rec.descriptions.resize(points);
+  std::vector<std::string> names = unique_names(rec.labels, &rec.warnings);
+
+  // Data section.
+  const auto markers = static_cast<Eigen::Index>(points);
+  Eigen::MatrixXd xyz(frames, 3 * markers);
+  rec.residuals.resize(frames, markers);
+  rec.camera_masks.resize(frames, markers);
+  rec.analog.resize(frames * static_cast<Eigen::Index>(analog_per_frame), static_cast<Eigen::Index>(channels));
+  const parameter* analog_format = rec.find_parameter("ANALOG", "FORMAT");
+  const bool analog_unsigned = !float_storage && analog_format && trim(analog_format->as_string()) == "UNSIGNED";
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+  if (frame_bytes > 0) {
+    for (Eigen::Index f = 0; f < frames; ++f) {
+      std::uint64_t o = data_offset + std::uint64_t(f) * frame_bytes;
+      for (Eigen::Index m = 0; m < markers; ++m) {
+        float x, y, z, residual = -1.0f;
+        std::uint8_t mask = 0;
+        bool valid;
+        if (float_storage) {
+          x = src.f32(o);
+          y = src.f32(o + 4);
+          z = src.f32(o + 8);
+          const float w = src.f32(o + 12);
+          o += 16;
+          // The fourth word is the integer word as a float: negative (or, read as a signed
+          // 16-bit word, >= 32768) means invalid.
+          valid = w >= 0.0f && w < 32768.0f;
+          if (valid) {
+            const auto word = static_cast<std::uint32_t>(w);
+            mask = static_cast<std::uint8_t>((word >> 8) & 0x7fu);
+            residual = float(word & 0xffu) * abs_scale;
+          }
+        } else {
+          x = float(src.i16(o)) * scale;
+          y = float(src.i16(o + 2)) * scale;
+          z = float(src.i16(o + 4)) * scale;
+          const std::int16_t w = src.i16(o + 6);
+          o += 8;
+          valid = w >= 0;
+          if (valid) {
+            mask = static_cast<std::uint8_t>((w >> 8) & 0x7f);
+            residual = float(w & 0xff) * abs_scale;
+          }
+        }
+        if (valid && x == 0 && y == 0 && z == 0) valid = false;
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) valid = false;
+        if (valid) {
+          xyz(f, 3 * m) = double(x) * mm_per_unit;
+          xyz(f, 3 * m + 1) = double(y) * mm_per_unit;
+          xyz(f, 3 * m + 2) = double(z) * mm_per_unit;
+          rec.residuals(f, m) = residual;
+          rec.camera_masks(f, m) = mask;
+        } else {
+          xyz(f, 3 * m) = xyz(f, 3 * m + 1) = xyz(f, 3 * m + 2) = nan;
+          rec.residuals(f, m) = -1.0f;
+          rec.camera_masks(f, m) = 0;
+        }
+      }
+      for (std::uint32_t s = 0; s < analog_per_frame && channels > 0; ++s) {
+        const Eigen::Index row = f * static_cast<Eigen::Index>(analog_per_frame) + static_cast<Eigen::Index>(s);
+        for (std::uint32_t c = 0; c < channels; ++c) {
+          float v;
+          if (float_storage) {
+            v = src.f32(o);
+            o += 4;
+          } else {
+            v = analog_unsigned ? float(src.u16(o)) : float(src.i16(o));
+            o += 2;
+          }
+          rec.analog(row, static_cast<Eigen::Index>(c)) = v;
+        }
+      }
+    }
+  }
+  rec.points = gapless::clip<double>(std::move(names), std::move(xyz),
+                                     time_base{double(rate), static_cast<long>(range.first)});
+  return rec;
+}
+
+recording read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in)
+    throw std::filesystem::filesystem_error("cannot open C3D file", path,
+                                            std::make_error_code(std::errc::no_such_file_or_directory));
+  const std::streamoff size = in.tellg();
+  if (size < 0)
+    throw std::filesystem::filesystem_error("cannot read C3D file", path, std::make_error_code(std::errc::io_error));
+  std::vector<std::byte> bytes(static_cast<std::size_t>(size));
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (!in)
+    throw std::filesystem::filesystem_error("cannot read C3D file", path, std::make_error_code(std::errc::io_error));
+  return read(bytes, path.string());
+}
+
+// --- write -----------------------------------------------------------------------------------
+
+namespace {
+
+struct byte_sink {
+  std::vector<std::byte> bytes;
+
+  void u8(std::size_t at, std::uint8_t v) { bytes[at] = std::byte{v}; }
+  void u16(std::size_t at, std::uint16_t v) {
+    u8(at, std::uint8_t(v & 0xffu));
+    u8(at + 1, std::uint8_t(v >> 8));
+  }
+  void f32(std::size_t at, float f) {
+    const auto v = std::bit_cast<std::uint32_t>(f);
+    for (std::size_t b = 0; b < 4; ++b) u8(at + b, std::uint8_t((v >> (8 * b)) & 0xffu));
+  }
+};
+
+/// The parameters being written: a copy of the recording's, with setters that replace a
+/// parameter's value in place (keeping its description, lock and position) or append it.
+struct parameter_set {
+  std::vector<group> groups;
+  std::vector<parameter> parameters;
+
+  int group_id(const std::string& name) {
+    for (const group& g : groups)
+      if (g.name == name) return g.id;
+    int id = 1;
+    for (const group& g : groups) id = std::max(id, g.id + 1);
+    for (const parameter& p : parameters) id = std::max(id, p.group_id + 1);
+    detail::expects(id <= 127, [&] { return "cannot add group " + name + ": all 127 group ids are in use"; });
+    groups.push_back({id, name, {}, false});
+    return id;
+  }
+  parameter* find(std::string_view group_name, std::string_view name) {
+    for (parameter& p : parameters)
+      if (p.group == group_name && p.name == name) return &p;
+    return nullptr;
+  }
+  void set(parameter value) {
+    if (parameter* p = find(value.group, value.name)) {
+      if (p->type == value.type && p->element_count() == value.element_count()) {
+        p->data = std::move(value.data); // keep the file's dimensions ({2} or {1, 2} alike)
+        return;
+      }
+      p->type = value.type;
+      p->dimensions = std::move(value.dimensions);
+      p->data = std::move(value.data);
+      return;
+    }
+    value.group_id = group_id(value.group);
+    parameters.push_back(std::move(value));
+  }
+  void erase(std::string_view group_name, std::string_view name) {
+    std::erase_if(parameters, [&](const parameter& p) { return p.group == group_name && p.name == name; });
+  }
+  /// Strings as NAME, NAME2, NAME3, ... of at most 255 entries each; older extra parts removed.
+  void set_numbered_strings(const std::string& group_name, const std::string& base, const std::vector<std::string>& values) {
+    std::size_t part = 0;
+    for (std::size_t at = 0; at < values.size() || part == 0; at += 255, ++part) {
+      const std::string name = part == 0 ? base : base + std::to_string(part + 1);
+      const auto end = std::min(values.size(), at + 255);
+      set(parameter::from_strings(group_name, name,
+                                  std::vector<std::string>(values.begin() + static_cast<std::ptrdiff_t>(at),
+                                                           values.begin() + static_cast<std::ptrdiff_t>(end))));
+    }
+    for (std::size_t k = part + 1;; ++k) {
+      const std::string name = base + std::to_string(k);
+      if (!find(group_name, name)) break;
+      erase(group_name, name);
+    }
+  }
+};
+
+std::int16_t word_of(std::uint64_t v) { return static_cast<std::int16_t>(static_cast<std::uint16_t>(v)); }
+
+void check_entry_text(const std::string& name, const std::string& description) {
+  detail::expects(!name.empty() && name.size() <= 127, [&] {
+    return "parameter or group name \"" + name + "\" has " + std::to_string(name.size()) +
+           " characters; C3D allows 1 to 127";
+  });
+  detail::expects(description.size() <= 255, [&] {
+    return "description of \"" + name + "\" has " + std::to_string(description.size()) + " characters; C3D allows 255";
+  });
+}
+
+/// The bytes of the parameter section after its 4-byte header (the last entry's offset is 0).
+std::vector<std::uint8_t> encode_parameters(const parameter_set& set) {
+  struct entry {
+    std::vector<std::uint8_t> bytes;
+    std::size_t offset_at = 0; // where the 16-bit offset to the next entry goes
+  };
+  std::vector<entry> entries;
+  for (const group& g : set.groups) {
+    check_entry_text(g.name, g.description);
+    detail::expects(g.id >= 1 && g.id <= 127, [&] { return "group " + g.name + " has id " + std::to_string(g.id) + "; expected 1..127"; });
+    std::vector<std::uint8_t> e;
+    const auto n = static_cast<int>(g.name.size());
+    e.push_back(static_cast<std::uint8_t>(static_cast<std::int8_t>(g.locked ? -n : n)));
+    e.push_back(static_cast<std::uint8_t>(static_cast<std::int8_t>(-g.id)));
+    e.insert(e.end(), g.name.begin(), g.name.end());
+    e.push_back(0);
+    e.push_back(0); // offset, patched below
+    e.push_back(static_cast<std::uint8_t>(g.description.size()));
+    e.insert(e.end(), g.description.begin(), g.description.end());
+    entries.push_back({std::move(e), 2 + g.name.size()});
+  }
+  for (const parameter& p : set.parameters) {
+    check_entry_text(p.name, p.description);
+    detail::expects(p.group_id >= 1 && p.group_id <= 127, [&] {
+      return "parameter " + p.name + " has group id " + std::to_string(p.group_id) + "; expected 1..127";
+    });
+    detail::expects(p.dimensions.size() <= 255, [&] { return "parameter " + p.name + " has more than 255 dimensions"; });
+    for (int d : p.dimensions)
+      detail::expects(d >= 0 && d <= 255, [&] {
+        return "parameter " + p.name + " has dimension " + std::to_string(d) + "; C3D allows 0..255";
+      });
+    detail::expects(p.data.size() == p.element_count() * p.element_size(), [&] {
+      return "parameter " + quoted(p.group, p.name) + " holds " + std::to_string(p.data.size()) + " bytes; its dimensions need " +
+             std::to_string(p.element_count() * p.element_size());
+    });
+    std::vector<std::uint8_t> e;
+    const auto n = static_cast<int>(p.name.size());
+    e.push_back(static_cast<std::uint8_t>(static_cast<std::int8_t>(p.locked ? -n : n)));
+    e.push_back(static_cast<std::uint8_t>(p.group_id));
+    e.insert(e.end(), p.name.begin(), p.name.end());
+    e.push_back(0);
+    e.push_back(0);
+    e.push_back(static_cast<std::uint8_t>(static_cast<std::int8_t>(p.type)));
+    e.push_back(static_cast<std::uint8_t>(p.dimensions.size()));
+    for (int d : p.dimensions) e.push_back(static_cast<std::uint8_t>(d));
+    e.insert(e.end(), p.data.begin(), p.data.end());
+    e.push_back(static_cast<std::uint8_t>(p.description.size()));
+    e.insert(e.end(), p.description.begin(), p.description.end());
+    entries.push_back({std::move(e), 2 + p.name.size()});
+  }
+  std::vector<std::uint8_t> out;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    auto& e = entries[i].bytes;
+    const std::size_t offset_at = entries[i].offset_at;
+    const std::size_t offset = e.size() - offset_at;
+    detail::expects(offset <= 65535, [&] { return "a parameter entry of " + std::to_string(e.size()) + " bytes does not fit C3D's 16-bit offset"; });
+    const std::uint16_t value = i + 1 == entries.size() ? 0 : static_cast<std::uint16_t>(offset);
+    e[offset_at] = std::uint8_t(value & 0xffu);
+    e[offset_at + 1] = std::uint8_t(value >> 8);
+    out.insert(out.end(), e.begin(), e.end());
+  }
+  out.push_back(0); // terminator: an entry with a 0-length name
+  out.push_back(0);
+  return out;
+}
+
+} // namespace
+
+std::vector<std::byte> write(const recording& rec) {
+  const auto& c = rec.points;
+  const Eigen::Index frames = c.frames(), markers = c.markers();
+  const Eigen::Index channels = rec.analog.cols();
+  const bool have_residuals = rec.residuals.size() > 0, have_masks = rec.camera_masks.size() > 0;
+  detail::expects(!have_residuals || (rec.residuals.rows() == frames && rec.residuals.cols() == markers), [&] {
+    return "c3d::write: residuals are " + std::to_string(rec.residuals.rows()) + " x " + std::to_string(rec.residuals.cols()) +
+           "; the clip needs " + std::to_string(frames) + " x " + std::to_string(markers) + " (or none)";
+  });
+  detail::expects(!have_masks || (rec.camera_masks.rows() == frames && rec.camera_masks.cols() == markers), [&] {
+    return "c3d::write: camera masks are " + std::to_string(rec.camera_masks.rows()) + " x " +
+           std::to_string(rec.camera_masks.cols()) + "; the clip needs " + std::to_string(frames) + " x " +
+           std::to_string(markers) + " (or none)";
+  });
+  detail::expects(rec.analog_per_frame >= 0 && rec.analog_per_frame <= 65535, [&] {
+    return "c3d::write: analog_per_frame " + std::to_string(rec.analog_per_frame) + " is outside 0..65535";
+  });
+  const auto per_frame = static_cast<Eigen::Index>(rec.analog_per_frame);
+  detail::expects(channels == 0 || (per_frame >= 1 && rec.analog.rows() == frames * per_frame), [&] {
+    return "c3d::write: analog has " + std::to_string(rec.analog.rows()) + " rows; " + std::to_string(frames) +
+           " frames x " + std::to_string(per_frame) + " samples per frame need " + std::to_string(frames * per_frame);
+  });
+  detail::expects(markers <= 65535 && channels * per_frame <= 65535, [&] {
+    return "c3d::write: " + std::to_string(markers) + " points and " + std::to_string(channels * per_frame) +
+           " analog words per frame; the header holds at most 65535 of each";
+  });
+  const std::uint64_t first = c.first_frame() < 0 ? 0u : std::uint64_t(c.first_frame());
+  const std::uint64_t last = frames > 0 ? first + std::uint64_t(frames) - 1 : first;
+  detail::expects(c.first_frame() >= 0 && last <= 0xffffffffull, [&] {
+    return "c3d::write: frames " + std::to_string(c.first_frame()) + ".." + std::to_string(last) +
+           " do not fit C3D's unsigned 32-bit frame numbers";
+  });
+
+  float scale = std::fabs(rec.point_scale);
+  if (!std::isfinite(scale) || scale == 0) scale = 1.0f;
+  const float rate = static_cast<float>(c.rate());
+  const double mm_per_unit = millimetres_per(rec.units);
+
+  // Parameters: the recording's, with what the new file needs updated.
+  parameter_set set{rec.groups, rec.parameters};
+  set.set(parameter::from_integers("POINT", "USED", {word_of(std::uint64_t(markers))}, {}));
+  set.set(parameter::from_floats("POINT", "SCALE", {-scale}, {}));
+  set.set(parameter::from_floats("POINT", "RATE", {rate}, {}));
+  if (frames <= 65535)
+    set.set(parameter::from_integers("POINT", "FRAMES", {word_of(std::uint64_t(frames))}, {}));
+  else
+    set.set(parameter::from_floats("POINT", "FRAMES", {static_cast<float>(frames)}, {}));
+  if (set.find("TRIAL", "ACTUAL_START_FIELD") || set.find("TRIAL", "ACTUAL_END_FIELD") || last > 65535) {
+    set.set(parameter::from_integers("TRIAL", "ACTUAL_START_FIELD", {word_of(first & 0xffffu), word_of(first >> 16)}, {2}));
+    set.set(parameter::from_integers("TRIAL", "ACTUAL_END_FIELD", {word_of(last & 0xffffu), word_of(last >> 16)}, {2}));
+  }
+  {
+    const parameter* units = set.find("POINT", "UNITS");
+    bool same = false;
+    if (units && units->type == parameter_type::character) {
+      try {
+        same = parse_length_unit(trim(units->as_string())) == rec.units;
+      } catch (const gapless::invalid_argument&) {
+        same = false;
+      }
+    }
+    if (!same) set.set(parameter::from_strings("POINT", "UNITS", {std::string(to_string(rec.units))}));
+  }
+  {
+    // The labels as stored when the clip still carries the names made from them (repeats and
+    // empty labels survive); the clip's names when markers were renamed, added or removed.
+    const bool clip_names_from_labels =
+        rec.labels.size() == std::size_t(markers) && unique_names(rec.labels, nullptr) == c.marker_names();
+    const std::vector<std::string>& labels = clip_names_from_labels ? rec.labels : c.marker_names();
+    std::vector<std::string> stored = numbered_strings(set.parameters, "POINT", "LABELS");
+    const bool present = !stored.empty() || markers == 0;
+    stored.resize(labels.size()); // files may hold more labels than points; those stay
+    if (!present || stored != labels) set.set_numbered_strings("POINT", "LABELS", labels);
+  }
+  {
+    std::vector<std::string> descriptions = rec.descriptions, stored = numbered_strings(set.parameters, "POINT", "DESCRIPTIONS");
+    descriptions.resize(std::size_t(markers));
+    stored.resize(std::size_t(markers));
+    if (descriptions != stored) set.set_numbered_strings("POINT", "DESCRIPTIONS", descriptions);
+  }
+  if (channels > 0 || set.find("ANALOG", "USED"))
+    set.set(parameter::from_integers("ANALOG", "USED", {word_of(std::uint64_t(channels))}, {}));
+  if (channels > 0 && !set.find("ANALOG", "RATE"))
+    set.set(parameter::from_floats("ANALOG", "RATE", {static_cast<float>(c.rate() * double(per_frame))}, {}));
+  set.set(parameter::from_integers("POINT", "DATA_START", {0}, {})); // the value is set once the size is known
+
+  std::vector<std::uint8_t> parameter_bytes = encode_parameters(set);
+  const std::uint64_t parameter_blocks = (4 + parameter_bytes.size() + block_bytes - 1) / block_bytes;
+  detail::expects(parameter_blocks <= 255, [&] {
+    return "c3d::write: the parameters need " + std::to_string(parameter_blocks) + " blocks; C3D allows 255";
+  });
+  const std::uint64_t data_start = 2 + parameter_blocks;
+  set.set(parameter::from_integers("POINT", "DATA_START", {word_of(data_start)}, {}));
+  parameter_bytes = encode_parameters(set); // same size: only a value changed
+
+  const std::uint64_t frame_words = 4 * std::uint64_t(markers) + std::uint64_t(channels * per_frame);
+  const std::uint64_t data_bytes = std::uint64_t(frames) * frame_words * 4;
+  const std::uint64_t total = ((data_start - 1) * block_bytes + data_bytes + block_bytes - 1) / block_bytes * block_bytes;
+  byte_sink out;
+  out.bytes.assign(static_cast<std::size_t>(total), std::byte{0});
+
+  // Header.
+  out.u8(0, 2);
+  out.u8(1, data_format_key);
+  out.u16(2, static_cast<std::uint16_t>(markers));
+  out.u16(4, static_cast<std::uint16_t>(channels * per_frame));
+  out.u16(6, static_cast<std::uint16_t>(std::min<std::uint64_t>(first, 65535)));
+  out.u16(8, static_cast<std::uint16_t>(std::min<std::uint64_t>(last, 65535)));
+  out.u16(10, static_cast<std::uint16_t>(std::clamp(rec.max_interpolation_gap, 0, 65535)));
+  out.f32(12, -scale);
+  out.u16(16, static_cast<std::uint16_t>(data_start));
+  out.u16(18, static_cast<std::uint16_t>(per_frame));
+  out.f32(20, rate);
+  out.u16(298, event_label_key);
+  const auto events = std::min<std::size_t>(rec.events.size(), max_header_events);
+  out.u16(300, static_cast<std::uint16_t>(events));
+  for (std::size_t e = 0; e < events; ++e) {
+    out.f32(304 + 4 * e, rec.events[e].time_seconds);
+    out.u8(376 + e, static_cast<std::uint8_t>(rec.events[e].displayed ? 1 : 0));
+    std::string label = rec.events[e].label.substr(0, 4);
+    label.resize(4, ' ');
+    for (std::size_t k = 0; k < 4; ++k) out.u8(396 + 4 * e + k, static_cast<std::uint8_t>(label[k]));
+  }
+
+  // Parameter section.
+  const std::size_t parameter_offset = block_bytes;
+  out.u8(parameter_offset, 1);
+  out.u8(parameter_offset + 1, data_format_key);
+  out.u8(parameter_offset + 2, static_cast<std::uint8_t>(parameter_blocks));
+  out.u8(parameter_offset + 3, static_cast<std::uint8_t>(processor_type::intel));
+  for (std::size_t i = 0; i < parameter_bytes.size(); ++i) out.u8(parameter_offset + 4 + i, parameter_bytes[i]);
+
+  // Data: float storage, gaps as zero coordinates with residual word -1.
+  std::size_t o = static_cast<std::size_t>((data_start - 1) * block_bytes);
+  for (Eigen::Index f = 0; f < frames && frame_words > 0; ++f) {
+    for (Eigen::Index m = 0; m < markers; ++m) {
+      const double x = c.data()(f, 3 * m), y = c.data()(f, 3 * m + 1), z = c.data()(f, 3 * m + 2);
+      if (std::isnan(x) || std::isnan(y) || std::isnan(z)) {
+        out.f32(o + 12, -1.0f);
+      } else {
+        out.f32(o, static_cast<float>(x / mm_per_unit));
+        out.f32(o + 4, static_cast<float>(y / mm_per_unit));
+        out.f32(o + 8, static_cast<float>(z / mm_per_unit));
+        const float residual = have_residuals ? rec.residuals(f, m) : 0.0f;
+        const std::uint8_t mask = have_masks ? static_cast<std::uint8_t>(rec.camera_masks(f, m) & 0x7fu) : 0;
+        // A sample that was a gap in the file but is valid now (filled) is "processed": word 0.
+        float word = 0.0f;
+        if (residual >= 0.0f) {
+          const double byte = std::clamp(std::round(double(residual) / double(scale)), 0.0, 255.0);
+          word = static_cast<float>(double(mask) * 256.0 + byte);
+        }
+        out.f32(o + 12, word);
+      }
+      o += 16;
+    }
+    for (Eigen::Index s = 0; s < per_frame && channels > 0; ++s)
+      for (Eigen::Index ch = 0; ch < channels; ++ch) {
+        out.f32(o, rec.analog(f * per_frame + s, ch));
+        o += 4;
+      }
+  }
+  return std::move(out.bytes);
+}
+
+void write(const recording& rec, const std::filesystem::path& path) {
+  const std::vector<std::byte> bytes = write(rec);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out)
+    throw std::filesystem::filesystem_error("cannot create C3D file", path,
+                                            std::make_error_code(std::errc::permission_denied));
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out)
+    throw std::filesystem::filesystem_error("cannot write C3D file", path, std::make_error_code(std::errc::io_error));
+}
+
+// --- analog scaling --------------------------------------------------------------------------
+
+Eigen::MatrixXd analog_in_units(const recording& rec) {
+  const Eigen::Index channels = rec.analog.cols();
+  auto per_channel = [&](std::string_view name, double fallback) {
+    std::vector<double> values(static_cast<std::size_t>(channels), fallback);
+    if (const parameter* p = rec.find_parameter("ANALOG", name)) {
+      const auto v = p->as_floats();
+      for (std::size_t c = 0; c < values.size() && c < v.size(); ++c) values[c] = v[c];
+    }
+    return values;
+  };
+  const auto offset = per_channel("OFFSET", 0.0), scale = per_channel("SCALE", 1.0);
+  double general = 1.0;
+  if (const parameter* p = rec.find_parameter("ANALOG", "GEN_SCALE"); p && !p->data.empty()) general = p->as_floats().front();
+  Eigen::MatrixXd out(rec.analog.rows(), channels);
+  for (Eigen::Index c = 0; c < channels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    out.col(c) = ((rec.analog.col(c).cast<double>().array() - offset[k]) * (scale[k] * general)).matrix();
+  }
+  return out;
+}
+
+} // namespace gapless::c3d
