@@ -19,3 +19,7 @@ if(CLI11_FOUND AND nlohmann_json_FOUND AND TARGET gapless_c3d AND gapless_cli_so
 elseif(GAPLESS_BUILD_EXAMPLES)
   message(STATUS "gapless: the CLI needs CLI11 and nlohmann_json (Debian libcli11-dev nlohmann-json3-dev)")
 endif()
+
+# The README's library example, compiled so the README cannot rot.
+add_executable(gapless-quickstart quickstart/quickstart.cpp)
+target_link_libraries(gapless-quickstart PRIVATE gapless::gapless)

@@ -39,3 +39,10 @@ add_test(NAME package_consumer
     --build-generator ${CMAKE_GENERATOR}
     --build-options -Dgapless_DIR=${PROJECT_BINARY_DIR} -DCMAKE_BUILD_TYPE=Release
     --test-command package_consumer)
+
+# The README's example is real code.
+if(TARGET gapless-quickstart)
+  add_test(NAME docs_readme_example
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR}/README.md
+            ${PROJECT_SOURCE_DIR}/examples/quickstart/quickstart.cpp $<TARGET_FILE:gapless-quickstart>)
+endif()

@@ -1,0 +1,19 @@
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+# Peers, benchmarked side by side in the same binary when they are installed.
+find_package(Boost 1.71 QUIET)
+find_package(GSL QUIET)
+
+file(GLOB gapless_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+add_executable(gapless-bench ${gapless_bench_sources})
+target_link_libraries(gapless-bench PRIVATE gapless::gapless benchmark::benchmark_main Threads::Threads)
+if(Boost_FOUND)
+  target_link_libraries(gapless-bench PRIVATE Boost::headers)
+  target_compile_definitions(gapless-bench PRIVATE GAPLESS_BENCH_HAVE_BOOST=1)
+endif()
+if(GSL_FOUND)
+  target_link_libraries(gapless-bench PRIVATE GSL::gsl)
+  target_compile_definitions(gapless-bench PRIVATE GAPLESS_BENCH_HAVE_GSL=1)
+endif()
+message(STATUS "gapless benchmarks: Boost.Math peers ${Boost_FOUND}, GSL peers ${GSL_FOUND}")

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# End-to-end tests of the gapless command-line tool.
+# Usage: cli_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
+set -uo pipefail
+gapless=$1 demo_clip=$2 data=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0 failed=0
+check() { # check NAME COMMAND...: the command must succeed
+  local name=$1; shift
+  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAILED: $name"; cat "$work/out" "$work/err"; fi
+}
+fails_with() { # fails_with NAME TEXT COMMAND...: exit status 1 and TEXT on stderr
+  local name=$1 text=$2; shift 2
+  "$@" >"$work/out" 2>"$work/err"; local rc=$?
+  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAILED: $name (exit $rc)"; cat "$work/out" "$work/err"; fi
+}
+
+"$demo_clip" "$work/raw.c3d" >/dev/null || { echo "demo clip failed"; echo "0 passed, 1 failed"; exit 1; }
+cp "$work/raw.c3d" "$work/raw.copy"
+
+check "info prints the gap table" bash -c "'$gapless' info '$work/raw.c3d' | grep -q 'total: 30 gaps, 1128 missing marker-frames'"
+check "info --json is JSON with the same totals" bash -c \
+  "'$gapless' info --json '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"markers\"]==12 and d[\"frames\"]==600 and d[\"total_missing_frames\"]==1128, d'"
+
+for method in linear pchip spline natural-spline akima makima catmull-rom quintic; do
+  check "fill --method $method fills every interior gap" bash -c \
+    "'$gapless' fill --method $method '$work/raw.c3d' '$work/$method.c3d' >/dev/null &&
+     '$gapless' info --json '$work/$method.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert sum(m[\"interior_gaps\"] for m in d[\"gap_report\"])==0, d'"
+done
+check "fill --max-gap leaves long gaps and lists them" bash -c \
+  "'$gapless' fill --method pchip --max-gap 60 '$work/raw.c3d' '$work/limited.c3d' | grep -q 'longer than the maximum gap'"
+check "fill --edges hold leaves no gap at all" bash -c \
+  "'$gapless' fill --edges hold '$work/raw.c3d' '$work/held.c3d' >/dev/null && '$gapless' info '$work/held.c3d' | grep -q 'total: 0 gaps'"
+check "convert keeps the gap report" bash -c \
+  "'$gapless' convert '$work/raw.c3d' '$work/converted.c3d' >/dev/null &&
+   diff <('$gapless' info --json '$work/raw.c3d' | grep -v '\"file\"') <('$gapless' info --json '$work/converted.c3d' | grep -v '\"file\"')"
+
+fails_with "fill refuses to overwrite its input" "refusing to overwrite" "$gapless" fill "$work/raw.c3d" "$work/raw.c3d"
+fails_with "convert refuses to overwrite its input" "refusing to overwrite" "$gapless" convert "$work/raw.c3d" "$work/./raw.c3d"
+check "the input is unchanged" cmp "$work/raw.c3d" "$work/raw.copy"
+fails_with "unknown method" "not in" "$gapless" fill --method cubic-magic "$work/raw.c3d" "$work/x.c3d"
+fails_with "missing file" "no such file" "$gapless" info "$work/absent.c3d"
+fails_with "no subcommand" "subcommand" "$gapless"
+head -c 3000 "$work/raw.c3d" >"$work/truncated.c3d"
+fails_with "truncated file names the byte offset" "byte" "$gapless" info "$work/truncated.c3d"
+printf 'not a c3d file at all' >"$work/garbage.c3d"
+fails_with "garbage file" "byte" "$gapless" info "$work/garbage.c3d"
+
+if [ -d "$data" ]; then
+  check "info on a real DEC recording" bash -c "'$gapless' info '$data/Eb015vr.c3d' | grep -q 'markers:  26'"
+  check "real recording with NaN gaps: spline fill leaves only edge gaps" bash -c \
+    "'$gapless' fill --method spline '$data/kinematics_tennis_serve_nan.c3d' '$work/tennis.c3d' | grep -q 'left 0 gaps'"
+else
+  echo "SKIPPED: real-recording CLI checks ($data is absent)"
+fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
