@@ -2,8 +2,8 @@
 // The job "fill one channel of 100 000 frames with 10 % of its frames missing in gaps of
 // 5–60 frames", one benchmark per method (fill_channel/<method>), and the same job through
 // Boost.Math and GSL when they are installed (fill_channel_peer/<library>_<method>).
-// items_per_second counts frames of the channel; every iteration also copies the raw
-// channel into the work buffer (the same 100 000-sample copy for every entry).
+// items_per_second counts frames of the channel; every iteration first puts the NaNs back
+// into the work buffer (the same 10 000 stores for every entry).
 #include <benchmark/benchmark.h>
 
 #include <gapless/fill.hpp>
@@ -56,13 +56,25 @@ const std::vector<double>& raw_channel() {
   return channel;
 }
 
+/// Puts the gaps of raw_channel() back into `work` (a filled copy of it).
+void restore_gaps(std::vector<double>& work) {
+  static const std::vector<std::size_t> missing = [] {
+    std::vector<std::size_t> rows;
+    const auto& raw = raw_channel();
+    for (std::size_t i = 0; i < raw.size(); ++i)
+      if (std::isnan(raw[i])) rows.push_back(i);
+    return rows;
+  }();
+  for (const std::size_t i : missing) work[i] = std::numeric_limits<double>::quiet_NaN();
+}
+
 template <class F>
 void fill_channel_gapless(benchmark::State& state) {
   const auto& raw = raw_channel();
-  std::vector<double> work(raw.size());
+  std::vector<double> work = raw;
   const gapless::fill::channelwise<F> method{};
   for (auto _ : state) {
-    work = raw;
+    restore_gaps(work);
     auto report = gapless::fill::fill_channel(std::span<double>(work), method);
     benchmark::DoNotOptimize(report);
     benchmark::DoNotOptimize(work.data());
@@ -90,9 +102,9 @@ void peer_fill(std::vector<double>& work, std::vector<double>& t, std::vector<do
 void fill_channel_reference_linear(benchmark::State& state) {
   // A plain loop: the floor for linear filling.
   const auto& raw = raw_channel();
-  std::vector<double> work(raw.size());
+  std::vector<double> work = raw;
   for (auto _ : state) {
-    work = raw;
+    restore_gaps(work);
     std::size_t i = 0;
     while (i < work.size()) {
       if (!std::isnan(work[i])) {
@@ -113,9 +125,9 @@ void fill_channel_reference_linear(benchmark::State& state) {
 template <template <class> class BoostInterpolator>
 void fill_channel_boost(benchmark::State& state) {
   const auto& raw = raw_channel();
-  std::vector<double> work(raw.size()), t, x;
+  std::vector<double> work = raw, t, x;
   for (auto _ : state) {
-    work = raw;
+    restore_gaps(work);
     peer_fill(
         work, t, x,
         [](std::vector<double>& tt, std::vector<double>& xx) {
@@ -136,10 +148,10 @@ using boost_makima = boost::math::interpolators::makima<C>;
 #if defined(GAPLESS_BENCH_HAVE_GSL)
 void fill_channel_gsl(benchmark::State& state, const gsl_interp_type* type) {
   const auto& raw = raw_channel();
-  std::vector<double> work(raw.size()), t, x;
+  std::vector<double> work = raw, t, x;
   gsl_set_error_handler_off();
   for (auto _ : state) {
-    work = raw;
+    restore_gaps(work);
     gsl_interp* interp = nullptr;
     gsl_interp_accel* accel = gsl_interp_accel_alloc();
     peer_fill(

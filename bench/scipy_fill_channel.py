@@ -9,7 +9,7 @@ Run with Debian's python3-scipy:  /usr/bin/python3 bench/scipy_fill_channel.py
 import timeit
 
 import numpy as np
-from scipy.interpolate import Akima1DInterpolator, CubicSpline, PchipInterpolator
+from scipy.interpolate import Akima1DInterpolator, CubicSpline, PchipInterpolator, make_interp_spline
 
 N = 100_000
 rng = np.random.default_rng(20261212)
@@ -36,7 +36,19 @@ def job(method):
     return work
 
 
+def interpolant_only(method):
+    """Only the build and the evaluation, with the masks and the copy done beforehand."""
+    bad = np.isnan(x)
+    t, v, q = t_all[~bad], x[~bad], t_all[bad]
+    if method == "numpy.interp":
+        return lambda: np.interp(q, t, v)
+    return lambda: method(t, v)(q)
+
+
+print(f"{'':22s} {'whole job':>14s} {'interpolant only':>18s}")
 for name, method in [("numpy.interp", "numpy.interp"), ("CubicSpline", CubicSpline),
-                     ("PchipInterpolator", PchipInterpolator), ("Akima1DInterpolator", Akima1DInterpolator)]:
+                     ("PchipInterpolator", PchipInterpolator), ("Akima1DInterpolator", Akima1DInterpolator),
+                     ("make_interp_spline k=5", lambda t, v: make_interp_spline(t, v, k=5))]:
     runs = timeit.repeat(lambda: job(method), number=5, repeat=5)
-    print(f"{name:22s} {min(runs) / 5 / N * 1e9:8.2f} ns/frame")
+    only = timeit.repeat(interpolant_only(method), number=5, repeat=5)
+    print(f"{name:22s} {min(runs) / 5 / N * 1e9:8.2f} ns/frame {min(only) / 5 / N * 1e9:12.2f} ns/frame")

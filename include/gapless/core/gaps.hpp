@@ -5,6 +5,7 @@
 /// Vicon Nexus shows in its trajectory quality tab.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <span>
@@ -44,16 +45,40 @@ struct gap {
 };
 
 namespace detail {
-/// Gaps of a sequence of `n` rows given a predicate "row r is missing".
-template <class IsMissing>
-std::vector<gap> find_gaps_by(index_type n, IsMissing&& missing) {
+
+/// True when any of the `Block` values at `p` is NaN; branch-free, so the compiler vectorises
+/// it (v != v holds exactly for NaN under IEEE arithmetic).
+template <class Real, int Block>
+inline bool block_has_nan(const Real* p) noexcept {
+  unsigned any = 0;
+  for (int k = 0; k < Block; ++k) any |= static_cast<unsigned>(p[k] != p[k]);
+  return any != 0;
+}
+
+/// Gaps of the rows of `channels` (all of one length): a row is missing when any channel is
+/// NaN there. Runs of valid rows are skipped a block at a time with a vectorised NaN test,
+/// so complete stretches cost a fraction of a nanosecond per row. Requires IEEE
+/// semantics (no -ffast-math).
+template <class Real, std::size_t K>
+std::vector<gap> find_gaps_any(const std::array<std::span<const Real>, K>& channels) {
+  const auto n = static_cast<index_type>(channels[0].size());
+  const auto missing = [&](index_type r) {
+    bool any = false;
+    for (const auto& c : channels) any |= std::isnan(c[static_cast<std::size_t>(r)]);
+    return any;
+  };
+  constexpr int block = 32;
+  const auto block_has_gap = [&](index_type r) {
+    for (const auto& c : channels)
+      if (block_has_nan<Real, block>(c.data() + r)) return true;
+    return false;
+  };
   std::vector<gap> gaps;
   index_type r = 0;
   while (r < n) {
-    if (!missing(r)) {
-      ++r;
-      continue;
-    }
+    while (r + block <= n && !block_has_gap(r)) r += block;
+    while (r < n && !missing(r)) ++r;
+    if (r == n) break;
     const index_type begin = r;
     while (r < n && missing(r)) ++r;
     gap_kind kind = gap_kind::interior;
@@ -67,23 +92,19 @@ std::vector<gap> find_gaps_by(index_type n, IsMissing&& missing) {
   }
   return gaps;
 }
+
 } // namespace detail
 
-/// Gaps (NaN runs) of one channel.
+/// Gaps (NaN runs) of one channel. O(n).
 template <std::floating_point Real>
 std::vector<gap> find_gaps(std::span<const Real> channel) {
-  return detail::find_gaps_by(static_cast<index_type>(channel.size()),
-                              [&](index_type r) { return std::isnan(channel[static_cast<std::size_t>(r)]); });
+  return detail::find_gaps_any<Real, 1>({channel});
 }
 
 /// Gaps of marker `m`: rows where any of its coordinates is NaN. O(frames).
 template <std::floating_point Real>
 std::vector<gap> find_gaps(const clip<Real>& c, index_type m) {
-  const auto x = c.channel_span(m, axis::x), y = c.channel_span(m, axis::y), z = c.channel_span(m, axis::z);
-  return detail::find_gaps_by(c.frames(), [&](index_type r) {
-    const auto i = static_cast<std::size_t>(r);
-    return std::isnan(x[i]) || std::isnan(y[i]) || std::isnan(z[i]);
-  });
+  return detail::find_gaps_any<Real, 3>({c.channel_span(m, axis::x), c.channel_span(m, axis::y), c.channel_span(m, axis::z)});
 }
 
 /// One row of the gap report.

@@ -87,12 +87,14 @@ public:
   };
   static constexpr std::size_t minimum_points = 2;
   /// How far a piece reaches, for gap filling (`fill::channelwise` builds the spline over a
-  /// gap plus this many valid knots on each side). The knot slopes solve a tridiagonal
-  /// system whose interior rows are diagonally dominant by a factor 2 for any spacing, so a
-  /// knot's influence decays by at least ½ per knot (by 2 − √3 ≈ 0.27 for even spacing; de
-  /// Boor, A Practical Guide to Splines, ch. IV): beyond 64 knots it is below 2⁻⁶⁴ of the
-  /// data, under double rounding.
-  static constexpr std::size_t support_radius = 64;
+  /// gap plus this many valid knots on each side). A knot's influence on the spline decays
+  /// geometrically: by 2 − √3 ≈ 0.27 per knot for even spacing (de Boor, A Practical Guide
+  /// to Splines, ch. IV) and, because the slope system's interior rows are diagonally
+  /// dominant by a factor 2, by at least ½ per knot for any spacing. Over 32 knots of frame
+  /// data (evenly spaced but for a few other gaps) that leaves below 1e-16 of the data:
+  /// double rounding. The fill tests check the windowed result against the spline over
+  /// every valid frame.
+  static constexpr std::size_t support_radius = 32;
   static constexpr const char* name = "cubic spline";
 
   /// Builds the spline through (t[i], x[i]). Preconditions (checked, gapless::invalid_argument

@@ -53,9 +53,12 @@ public:
              std::to_string(out.size()) + " results; expected the same number";
     });
     std::size_t piece = 0;
+    Real slope = slope_of(0);
     for (std::size_t k = 0; k < points.size(); ++k) {
-      piece = detail::advance_piece<Real>(t_, piece, points[k]);
-      out[k] = at(piece, points[k], d);
+      const std::size_t next = detail::advance_piece<Real>(t_, piece, points[k]);
+      if (next != piece) slope = slope_of(next);
+      piece = next;
+      out[k] = at(piece, slope, points[k], d);
     }
   }
 
@@ -63,8 +66,9 @@ public:
   std::span<const Real> values() const noexcept { return x_; }
 
 private:
-  Real at(std::size_t i, Real v, derivative d) const noexcept {
-    const Real slope = (x_[i + 1] - x_[i]) / (t_[i + 1] - t_[i]);
+  Real slope_of(std::size_t i) const noexcept { return (x_[i + 1] - x_[i]) / (t_[i + 1] - t_[i]); }
+  Real at(std::size_t i, Real v, derivative d) const noexcept { return at(i, slope_of(i), v, d); }
+  Real at(std::size_t i, Real slope, Real v, derivative d) const noexcept {
     switch (d) {
     case derivative::value:
       if (v == t_[i + 1]) return x_[i + 1];

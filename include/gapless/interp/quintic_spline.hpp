@@ -157,8 +157,9 @@ public:
   /// gap plus this many valid knots on each side). For evenly spaced knots a knot's influence
   /// on the interpolating quintic decays by the largest root of its Euler–Frobenius
   /// polynomial, ≈ 0.43 per knot (Schoenberg, Cardinal Spline Interpolation, 1973): beyond
-  /// 96 knots it is below 1e-35 of the data.
-  static constexpr std::size_t support_radius = 96;
+  /// 48 knots it is below 1e-17 of the data (the fill tests check the windowed result
+  /// against the spline over every valid frame).
+  static constexpr std::size_t support_radius = 48;
   static constexpr const char* name = "quintic spline";
 
   /// Builds the spline through (t[i], x[i]). Preconditions (checked, gapless::invalid_argument

@@ -37,37 +37,46 @@ public:
   Real prime(Real v) const noexcept { return at(find_piece<Real>(t_, v), v, derivative::first); }
   Real double_prime(Real v) const noexcept { return at(find_piece<Real>(t_, v), v, derivative::second); }
 
-  /// Evaluates at sorted `points` into `out` (same size). O(n + m).
+  /// Evaluates at sorted `points` into `out` (same size). O(n + m); a piece's coefficients
+  /// are computed once for all the points that fall in it (a filled gap is one piece).
   void evaluate(std::span<const Real> points, std::span<Real> out, derivative d = derivative::value) const noexcept {
     std::size_t piece = 0;
+    piece_coefficients c = coefficients(0);
     for (std::size_t k = 0; k < points.size(); ++k) {
-      piece = advance_piece<Real>(t_, piece, points[k]);
-      out[k] = at(piece, points[k], d);
+      const std::size_t next = advance_piece<Real>(t_, piece, points[k]);
+      if (next != piece) c = coefficients(next);
+      piece = next;
+      out[k] = at(piece, c, points[k], d);
     }
   }
 
   /// The value (or derivative) of piece `i` at `v`.
-  Real at(std::size_t i, Real v, derivative d) const noexcept {
+  Real at(std::size_t i, Real v, derivative d) const noexcept { return at(i, coefficients(i), v, d); }
+
+private:
+  struct piece_coefficients {
+    Real c2, c3;
+  };
+  piece_coefficients coefficients(std::size_t i) const noexcept {
     const Real h = t_[i + 1] - t_[i];
     const Real delta = (x_[i + 1] - x_[i]) / h;
-    const Real m0 = m_[i], m1 = m_[i + 1];
-    const Real c2 = (Real(3) * delta - Real(2) * m0 - m1) / h;
-    const Real c3 = (m0 + m1 - Real(2) * delta) / (h * h);
+    return {(Real(3) * delta - Real(2) * m_[i] - m_[i + 1]) / h, (m_[i] + m_[i + 1] - Real(2) * delta) / (h * h)};
+  }
+  Real at(std::size_t i, const piece_coefficients& c, Real v, derivative d) const noexcept {
     const Real s = v - t_[i];
     switch (d) {
     case derivative::value:
       if (v == t_[i + 1]) return x_[i + 1];
-      return x_[i] + s * (m0 + s * (c2 + s * c3));
+      return x_[i] + s * (m_[i] + s * (c.c2 + s * c.c3));
     case derivative::first:
-      if (v == t_[i + 1]) return m1;
-      return m0 + s * (Real(2) * c2 + Real(3) * s * c3);
+      if (v == t_[i + 1]) return m_[i + 1];
+      return m_[i] + s * (Real(2) * c.c2 + Real(3) * s * c.c3);
     case derivative::second:
-      return Real(2) * c2 + Real(6) * s * c3;
+      return Real(2) * c.c2 + Real(6) * s * c.c3;
     }
     return Real(0);
   }
 
-private:
   std::vector<Real> t_, x_, m_;
 };
 
