@@ -28,6 +28,8 @@ static_assert(gi::buildable_interpolant<gi::akima<float>> && gi::buildable_inter
 static_assert(gi::buildable_interpolant<gi::makima<float>> && gi::buildable_interpolant<gi::makima<double>>);
 static_assert(gi::buildable_interpolant<gi::catmull_rom<float>> &&
               gi::buildable_interpolant<gi::catmull_rom<double>>);
+static_assert(gi::pchip<>::support_radius == 2 && gi::akima<>::support_radius == 3 &&
+              gi::makima<>::support_radius == 3 && gi::catmull_rom<>::support_radius == 2);
 
 /// Per-type tolerances.
 template <class Real>

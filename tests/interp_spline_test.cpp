@@ -105,6 +105,7 @@ TEST_CASE_TEMPLATE("splines: concepts", Real, float, double) {
   static_assert(gapless::interp::interpolant<quintic_hermite<Real>>);
   static_assert(!gapless::interp::buildable_interpolant<quintic_hermite<Real>>);
   static_assert(cubic_spline<Real>::minimum_points == 2);
+  static_assert(cubic_spline<Real>::support_radius == 32);
   static_assert(quintic_spline<Real>::minimum_points == 6);
   CHECK(std::string(cubic_spline<Real>::name) == "cubic spline");
   CHECK(std::string(quintic_spline<Real>::name) == "quintic spline");

@@ -7,14 +7,9 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
-#include <span>
-#include <string>
-#include <utility>
 #include <vector>
 
-#include "gapless/interp/concepts.hpp"
-#include "gapless/interp/detail/cubic_hermite.hpp"
-#include "gapless/interp/detail/knots.hpp"
+#include "gapless/interp/detail/hermite_interpolant.hpp"
 
 namespace gapless::interp {
 
@@ -36,6 +31,64 @@ std::vector<Real> extended_secants(const std::vector<Real>& t, const std::vector
   return m;
 }
 
+/// Akima-type slopes (Akima 1970, eq. 1) from the extended secants δ_{−2} … δ_n of
+/// `extended_secants`: at every knot i, including the ends,
+///   w1 = Weights::weight(δ_{i+1}, δ_i),  w2 = Weights::weight(δ_{i−1}, δ_{i−2}),
+///   m_i = (w1·δ_{i−1} + w2·δ_i) / (w1 + w2)   where w1 + w2 > Weights::relative_threshold · max_j (w1 + w2)_j,
+///   m_i = Weights::fallback(δ_{i−2}, δ_{i+1})   otherwise,
+/// in this order of operations (SciPy's for Akima, Boost's for makima). With 2 knots both
+/// slopes are the secant: the straight line. `akima` and `makima` differ only in `Weights`.
+/// Complexity: O(n), one scratch vector of n + 3 secants.
+template <class Weights, class Real>
+std::vector<Real> akima_slopes(const std::vector<Real>& t, const std::vector<Real>& x) {
+  const std::size_t n = t.size();
+  if (n == 2) {
+    const Real delta = (x[1] - x[0]) / (t[1] - t[0]);
+    return {delta, delta};
+  }
+  const std::vector<Real> m = extended_secants(t, x); // m[j] = δ_{j−2}
+  Real threshold = Real(0);
+  if constexpr (Weights::relative_threshold > 0) {
+    Real largest = Real(0);
+    for (std::size_t i = 0; i < n; ++i)
+      largest = std::max(largest, Weights::weight(m[i + 3], m[i + 2]) + Weights::weight(m[i + 1], m[i]));
+    threshold = Weights::relative_threshold * largest;
+  }
+  std::vector<Real> s(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real before2 = m[i], before = m[i + 1], after = m[i + 2], after2 = m[i + 3];
+    const Real w1 = Weights::weight(after2, after), w2 = Weights::weight(before, before2);
+    const Real sum = w1 + w2;
+    s[i] = sum > threshold ? (w1 * before + w2 * after) / sum : Weights::fallback(before2, after2);
+  }
+  return s;
+}
+
+/// Akima's weights as SciPy 1.10 `Akima1DInterpolator` computes them: |a − b|, a relative
+/// threshold of 1e-9, and (δ_{i−2} + δ_{i+1})/2 where the weights vanish.
+template <std::floating_point Real>
+struct akima_weights {
+  static Real weight(Real a, Real b) noexcept { return std::abs(a - b); }
+  static constexpr Real relative_threshold = Real(1e-9);
+  static Real fallback(Real before2, Real after2) noexcept { return Real(0.5) * (after2 + before2); }
+};
+
+/// The slope rule of `akima` (Akima 1970 with SciPy's weights; see `akima`).
+template <std::floating_point Real>
+struct akima_rule {
+  /// akima has no settings.
+  struct options {};
+  /// A piece between knots i and i+1 depends only on knots i−2 … i+3 (a knot's slope comes from the two secants on each side of it):
+  /// gap fillers build it over this many valid knots on each side of a gap and get the same
+  /// values as over the whole recording.
+  static constexpr std::size_t support_radius = 3;
+  static constexpr const char* name = "akima";
+
+  static std::vector<Real> slopes(const std::vector<Real>& t, const std::vector<Real>& x, const options&) {
+    return akima_slopes<akima_weights<Real>>(t, x);
+  }
+};
+
 } // namespace detail
 
 /// Akima's interpolant (H. Akima, "A new method of interpolation and smooth curve fitting
@@ -52,64 +105,6 @@ std::vector<Real> extended_secants(const std::vector<Real>& t, const std::vector
 /// Preconditions: n ≥ 2 finite values at strictly increasing finite knots (checked).
 /// Complexity: O(n) to build, O(log n) per point, O(n + m) for m sorted points.
 template <std::floating_point Real = double>
-class akima {
-public:
-  using value_type = Real;
-  /// akima has no settings.
-  struct options {};
-  static constexpr std::size_t minimum_points = 2;
-  /// A piece between knots i and i+1 depends only on knots i−2 … i+3 (a knot's slope comes from the two secants on each side of it):
-  /// gap fillers build it over this many valid knots on each side of a gap and get the same
-  /// values as over the whole recording.
-  static constexpr std::size_t support_radius = 3;
-  static constexpr const char* name = "akima";
-
-  akima(std::vector<Real> t, std::vector<Real> x, options = {}) {
-    detail::check_knots<Real>(name, t, x, minimum_points);
-    std::vector<Real> m = slopes(t, x);
-    curve_ = detail::cubic_hermite<Real>(std::move(t), std::move(x), std::move(m));
-  }
-
-  Real operator()(Real v) const noexcept { return curve_(v); }
-  Real prime(Real v) const noexcept { return curve_.prime(v); }
-  Real double_prime(Real v) const noexcept { return curve_.double_prime(v); }
-  /// Evaluates at `points` (sorted for the O(n + m) walk) into `out` of the same size.
-  void evaluate(std::span<const Real> points, std::span<Real> out, derivative d = derivative::value) const {
-    gapless::detail::expects(points.size() == out.size(), [&] {
-      return std::string(name) + ": evaluate got " + std::to_string(points.size()) + " points but room for " +
-             std::to_string(out.size()) + " results; expected the same number";
-    });
-    curve_.evaluate(points, out, d);
-  }
-  std::span<const Real> knots() const noexcept { return curve_.knots(); }
-  std::span<const Real> values() const noexcept { return curve_.values(); }
-  /// The slopes at the knots.
-  std::span<const Real> slopes() const noexcept { return curve_.slopes(); }
-
-private:
-  static std::vector<Real> slopes(const std::vector<Real>& t, const std::vector<Real>& x) {
-    const std::size_t n = t.size();
-    if (n == 2) {
-      const Real delta = (x[1] - x[0]) / (t[1] - t[0]);
-      return {delta, delta};
-    }
-    const std::vector<Real> m = detail::extended_secants(t, x); // m[j] = δ_{j−2}
-    std::vector<Real> f1(n), f2(n), s(n);
-    Real largest = Real(0);
-    for (std::size_t i = 0; i < n; ++i) {
-      f1[i] = std::abs(m[i + 3] - m[i + 2]);
-      f2[i] = std::abs(m[i + 1] - m[i]);
-      largest = std::max(largest, f1[i] + f2[i]);
-    }
-    const Real threshold = Real(1e-9) * largest;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Real f12 = f1[i] + f2[i];
-      s[i] = f12 > threshold ? (f1[i] * m[i + 1] + f2[i] * m[i + 2]) / f12 : Real(0.5) * (m[i + 3] + m[i]);
-    }
-    return s;
-  }
-
-  detail::cubic_hermite<Real> curve_;
-};
+using akima = detail::hermite_interpolant<Real, detail::akima_rule<Real>>;
 
 } // namespace gapless::interp

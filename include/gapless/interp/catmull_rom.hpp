@@ -18,10 +18,41 @@
 
 #include "gapless/core/error.hpp"
 #include "gapless/interp/concepts.hpp"
-#include "gapless/interp/detail/cubic_hermite.hpp"
+#include "gapless/interp/detail/hermite_interpolant.hpp"
 #include "gapless/interp/detail/knots.hpp"
 
 namespace gapless::interp {
+
+namespace detail {
+
+/// The slope rule of the 1-D `catmull_rom` (the cardinal spline; see `catmull_rom`).
+template <std::floating_point Real>
+struct catmull_rom_rule {
+  struct options {
+    /// Cardinal-spline tension c in [0, 1]: the slopes are scaled by 1 − c.
+    Real tension = 0;
+  };
+  /// A piece between knots i and i+1 depends only on knots i−1 … i+2 (a knot's slope comes from its two neighbours):
+  /// gap fillers build it over this many valid knots on each side of a gap and get the same
+  /// values as over the whole recording.
+  static constexpr std::size_t support_radius = 2;
+  static constexpr const char* name = "catmull_rom";
+
+  static std::vector<Real> slopes(const std::vector<Real>& t, const std::vector<Real>& x, const options& o) {
+    gapless::detail::expects(o.tension >= Real(0) && o.tension <= Real(1), [&] {
+      return std::string(name) + ": tension " + number(o.tension) + " is outside [0, 1]";
+    });
+    const Real scale = Real(1) - o.tension;
+    const std::size_t n = t.size();
+    std::vector<Real> m(n);
+    m[0] = scale * ((x[1] - x[0]) / (t[1] - t[0]));
+    for (std::size_t i = 1; i + 1 < n; ++i) m[i] = scale * ((x[i + 1] - x[i - 1]) / (t[i + 1] - t[i - 1]));
+    m[n - 1] = scale * ((x[n - 1] - x[n - 2]) / (t[n - 1] - t[n - 2]));
+    return m;
+  }
+};
+
+} // namespace detail
 
 /// Cardinal (Catmull–Rom when `tension` = 0) cubic Hermite interpolant on non-uniform knots
 /// (E. Catmull & R. Rom, "A class of local interpolating splines", 1974; the tangent
@@ -36,57 +67,7 @@ namespace gapless::interp {
 /// Preconditions: n ≥ 2 finite values at strictly increasing finite knots, 0 ≤ tension ≤ 1
 /// (checked). Complexity: O(n) to build, O(log n) per point, O(n + m) for m sorted points.
 template <std::floating_point Real = double>
-class catmull_rom {
-public:
-  using value_type = Real;
-  struct options {
-    /// Cardinal-spline tension c in [0, 1]: the slopes are scaled by 1 − c.
-    Real tension = 0;
-  };
-  static constexpr std::size_t minimum_points = 2;
-  /// A piece between knots i and i+1 depends only on knots i−1 … i+2 (a knot's slope comes from its two neighbours):
-  /// gap fillers build it over this many valid knots on each side of a gap and get the same
-  /// values as over the whole recording.
-  static constexpr std::size_t support_radius = 2;
-  static constexpr const char* name = "catmull_rom";
-
-  catmull_rom(std::vector<Real> t, std::vector<Real> x, options o = {}) {
-    gapless::detail::expects(o.tension >= Real(0) && o.tension <= Real(1), [&] {
-      return std::string(name) + ": tension " + detail::number(o.tension) + " is outside [0, 1]";
-    });
-    detail::check_knots<Real>(name, t, x, minimum_points);
-    std::vector<Real> m = slopes(t, x, Real(1) - o.tension);
-    curve_ = detail::cubic_hermite<Real>(std::move(t), std::move(x), std::move(m));
-  }
-
-  Real operator()(Real v) const noexcept { return curve_(v); }
-  Real prime(Real v) const noexcept { return curve_.prime(v); }
-  Real double_prime(Real v) const noexcept { return curve_.double_prime(v); }
-  /// Evaluates at `points` (sorted for the O(n + m) walk) into `out` of the same size.
-  void evaluate(std::span<const Real> points, std::span<Real> out, derivative d = derivative::value) const {
-    gapless::detail::expects(points.size() == out.size(), [&] {
-      return std::string(name) + ": evaluate got " + std::to_string(points.size()) + " points but room for " +
-             std::to_string(out.size()) + " results; expected the same number";
-    });
-    curve_.evaluate(points, out, d);
-  }
-  std::span<const Real> knots() const noexcept { return curve_.knots(); }
-  std::span<const Real> values() const noexcept { return curve_.values(); }
-  /// The slopes at the knots.
-  std::span<const Real> slopes() const noexcept { return curve_.slopes(); }
-
-private:
-  static std::vector<Real> slopes(const std::vector<Real>& t, const std::vector<Real>& x, Real scale) {
-    const std::size_t n = t.size();
-    std::vector<Real> m(n);
-    m[0] = scale * ((x[1] - x[0]) / (t[1] - t[0]));
-    for (std::size_t i = 1; i + 1 < n; ++i) m[i] = scale * ((x[i + 1] - x[i - 1]) / (t[i + 1] - t[i - 1]));
-    m[n - 1] = scale * ((x[n - 1] - x[n - 2]) / (t[n - 1] - t[n - 2]));
-    return m;
-  }
-
-  detail::cubic_hermite<Real> curve_;
-};
+using catmull_rom = detail::hermite_interpolant<Real, detail::catmull_rom_rule<Real>>;
 
 /// How a `catmull_rom_curve` spaces its knots in the curve parameter: the knot gap between
 /// P[i] and P[i+1] is |P[i+1] − P[i]|^α (Yuksel, Schaefer & Keyser, "Parameterization and

@@ -7,15 +7,11 @@
 
 #include <concepts>
 #include <cstddef>
-#include <span>
 #include <type_traits>
-#include <utility>
 #include <variant>
 #include <vector>
 
-#include "gapless/interp/concepts.hpp"
-#include "gapless/interp/detail/cubic_hermite.hpp"
-#include "gapless/interp/detail/knots.hpp"
+#include "gapless/interp/detail/hermite_interpolant.hpp"
 
 namespace gapless::interp {
 
@@ -48,44 +44,18 @@ struct second_derivative {
   Real right = 0;
 };
 
-/// The interpolating cubic spline s with s(tᵢ) = xᵢ, C² at the interior knots, and one end
-/// condition applied at both ends (see `options`).
-///
-/// Formulated in slopes (de Boor 2001, ch. IV, eq. (6)–(9); the same rows as SciPy 1.10
-/// `CubicSpline` and MATLAB `spline`): with hᵢ = tᵢ₊₁ − tᵢ and δᵢ = (xᵢ₊₁ − xᵢ)/hᵢ, the
-/// slopes mᵢ = s'(tᵢ) satisfy for i = 1 … n−2
-///   hᵢ·mᵢ₋₁ + 2(hᵢ₋₁ + hᵢ)·mᵢ + hᵢ₋₁·mᵢ₊₁ = 3(hᵢ·δᵢ₋₁ + hᵢ₋₁·δᵢ),
-/// closed by one row at each end:
-/// - not-a-knot: h₁·m₀ + (h₀ + h₁)·m₁ = ((h₀ + 2(h₀ + h₁))·h₁·δ₀ + h₀²·δ₁)/(h₀ + h₁), and its
-///   mirror image at the right end;
-/// - clamped: m₀ = left_slope, mₙ₋₁ = right_slope;
-/// - second derivative f''₀ (natural: 0): 2h₀·m₀ + h₀·m₁ = 3(x₁ − x₀) − ½·f''₀·h₀², and
-///   hₙ₋₂·mₙ₋₂ + 2hₙ₋₂·mₙ₋₁ = 3(xₙ₋₁ − xₙ₋₂) + ½·f''ₙ₋₁·hₙ₋₂².
-/// The tridiagonal system is solved by one forward sweep and back substitution (Thomas
-/// algorithm) without pivoting: the interior rows are strictly diagonally dominant, and on the
-/// not-a-knot rows LAPACK's partial pivoting (SciPy's `solve_banded`) would not swap either
-/// (the first column's two entries are equal; the last pivot stays larger than the
-/// sub-diagonal entry), so the elimination is the one SciPy performs. The spline is then
-/// evaluated as a piecewise cubic Hermite through (tᵢ, xᵢ, mᵢ).
-///
-/// Few points, as MATLAB and SciPy: with 2 knots not-a-knot and natural give the straight
-/// line, clamped the cubic with the given end slopes; with 3 knots not-a-knot gives the
-/// parabola through them (SciPy's special case), the others solve the 3×3 system.
-///
-/// Outside [t₀, tₙ₋₁] the end cubics are extended (SciPy's `extrapolate=True`, MATLAB).
-/// Construction O(n) time, one scratch vector of n entries; evaluation O(log n) per point,
-/// O(n + m) for m sorted points.
-template <std::floating_point Real = double>
-class cubic_spline {
-public:
-  using value_type = Real;
+namespace detail {
+
+/// The slope rule of `cubic_spline`: the tridiagonal slope system of de Boor (2001, ch. IV)
+/// closed by one end condition (see `cubic_spline`).
+template <std::floating_point Real>
+struct cubic_spline_rule {
   /// The end condition, applied at both ends.
   using boundary_condition = std::variant<not_a_knot, natural, clamped<Real>, second_derivative<Real>>;
   /// Construction options: `cubic_spline<>(t, x, {.boundary = natural{}})`.
   struct options {
     boundary_condition boundary = not_a_knot{};
   };
-  static constexpr std::size_t minimum_points = 2;
   /// How far a piece reaches, for gap filling (`fill::channelwise` builds the spline over a
   /// gap plus this many valid knots on each side). A knot's influence on the spline decays
   /// geometrically: by 2 − √3 ≈ 0.27 per knot for even spacing (de Boor, A Practical Guide
@@ -97,42 +67,18 @@ public:
   static constexpr std::size_t support_radius = 32;
   static constexpr const char* name = "cubic spline";
 
-  /// Builds the spline through (t[i], x[i]). Preconditions (checked, gapless::invalid_argument
-  /// naming the index and value otherwise): equal lengths, at least 2 knots, finite entries,
-  /// strictly increasing t.
-  cubic_spline(std::vector<Real> t, std::vector<Real> x, options opts = {}) {
-    detail::check_knots<Real>(name, t, x, minimum_points);
-    std::vector<Real> m(t.size());
-    solve_slopes(t, x, opts.boundary, m);
-    hermite_ = detail::cubic_hermite<Real>(std::move(t), std::move(x), std::move(m));
-  }
-
-  Real operator()(Real v) const noexcept { return hermite_(v); }
-  Real prime(Real v) const noexcept { return hermite_.prime(v); }
-  Real double_prime(Real v) const noexcept { return hermite_.double_prime(v); }
-
-  /// Evaluates the spline (or its derivative `d`) at sorted `points` into `out` (same size).
-  /// O(n + m); unsorted points are still answered correctly, at O(log n) each.
-  void evaluate(std::span<const Real> points, std::span<Real> out, derivative d = derivative::value) const noexcept {
-    hermite_.evaluate(points, out, d);
-  }
-
-  std::span<const Real> knots() const noexcept { return hermite_.knots(); }
-  std::span<const Real> values() const noexcept { return hermite_.values(); }
-  /// The slopes s'(tᵢ) at the knots, the solution of the tridiagonal system.
-  std::span<const Real> slopes() const noexcept { return hermite_.slopes(); }
-
-private:
-  // Fills m with the knot slopes. The rows of the system are built on the fly inside the
-  // forward sweep; the scratch vector holds the modified super-diagonal c'ᵢ and m the
-  // modified right-hand side d'ᵢ until back substitution overwrites it with the slopes.
-  static void solve_slopes(const std::vector<Real>& t, const std::vector<Real>& x, const boundary_condition& bc,
-                           std::vector<Real>& m) {
+  /// The slopes s'(tᵢ) at the knots, the solution of the tridiagonal system. The rows of the
+  /// system are built on the fly inside the forward sweep; the scratch vector holds the
+  /// modified super-diagonal c'ᵢ and m the modified right-hand side d'ᵢ until back
+  /// substitution overwrites it with the slopes.
+  static std::vector<Real> slopes(const std::vector<Real>& t, const std::vector<Real>& x, const options& opts) {
+    const boundary_condition& bc = opts.boundary;
     const std::size_t n = t.size();
+    std::vector<Real> m(n);
     if (n == 2 && !std::holds_alternative<clamped<Real>>(bc) && !std::holds_alternative<second_derivative<Real>>(bc)) {
       // Not-a-knot (SciPy turns it into clamped with the chord slope) and natural: the line.
       m[0] = m[1] = (x[1] - x[0]) / (t[1] - t[0]);
-      return;
+      return m;
     }
     if (n == 3 && std::holds_alternative<not_a_knot>(bc)) {
       // One cubic through three points with a free third derivative: SciPy and MATLAB take
@@ -143,7 +89,7 @@ private:
       m[0] = d0 - c * h0;
       m[1] = d0 + c * h0;
       m[2] = d1 + c * h1;
-      return;
+      return m;
     }
 
     // Row 0.
@@ -220,9 +166,43 @@ private:
     m[last] = (r_last - a_last * m[last - 1]) / (b_last - a_last * upper[last - 1]);
 
     for (std::size_t i = last; i-- > 0;) m[i] -= upper[i] * m[i + 1];
+    return m;
   }
-
-  detail::cubic_hermite<Real> hermite_;
 };
+
+} // namespace detail
+
+/// The interpolating cubic spline s with s(tᵢ) = xᵢ, C² at the interior knots, and one end
+/// condition applied at both ends (see `options`).
+///
+/// Formulated in slopes (de Boor 2001, ch. IV, eq. (6)–(9); the same rows as SciPy 1.10
+/// `CubicSpline` and MATLAB `spline`): with hᵢ = tᵢ₊₁ − tᵢ and δᵢ = (xᵢ₊₁ − xᵢ)/hᵢ, the
+/// slopes mᵢ = s'(tᵢ) satisfy for i = 1 … n−2
+///   hᵢ·mᵢ₋₁ + 2(hᵢ₋₁ + hᵢ)·mᵢ + hᵢ₋₁·mᵢ₊₁ = 3(hᵢ·δᵢ₋₁ + hᵢ₋₁·δᵢ),
+/// closed by one row at each end:
+/// - not-a-knot: h₁·m₀ + (h₀ + h₁)·m₁ = ((h₀ + 2(h₀ + h₁))·h₁·δ₀ + h₀²·δ₁)/(h₀ + h₁), and its
+///   mirror image at the right end;
+/// - clamped: m₀ = left_slope, mₙ₋₁ = right_slope;
+/// - second derivative f''₀ (natural: 0): 2h₀·m₀ + h₀·m₁ = 3(x₁ − x₀) − ½·f''₀·h₀², and
+///   hₙ₋₂·mₙ₋₂ + 2hₙ₋₂·mₙ₋₁ = 3(xₙ₋₁ − xₙ₋₂) + ½·f''ₙ₋₁·hₙ₋₂².
+/// The tridiagonal system is solved by one forward sweep and back substitution (Thomas
+/// algorithm) without pivoting: the interior rows are strictly diagonally dominant, and on the
+/// not-a-knot rows LAPACK's partial pivoting (SciPy's `solve_banded`) would not swap either
+/// (the first column's two entries are equal; the last pivot stays larger than the
+/// sub-diagonal entry), so the elimination is the one SciPy performs. The spline is then
+/// evaluated as a piecewise cubic Hermite through (tᵢ, xᵢ, mᵢ).
+///
+/// Few points, as MATLAB and SciPy: with 2 knots not-a-knot and natural give the straight
+/// line, clamped the cubic with the given end slopes; with 3 knots not-a-knot gives the
+/// parabola through them (SciPy's special case), the others solve the 3×3 system.
+///
+/// Outside [t₀, tₙ₋₁] the end cubics are extended (SciPy's `extrapolate=True`, MATLAB).
+/// Construction O(n) time, one scratch vector of n entries; evaluation O(log n) per point,
+/// O(n + m) for m sorted points.
+///
+/// Preconditions of the constructor (checked, gapless::invalid_argument naming the index and
+/// value otherwise): equal lengths, at least 2 knots, finite entries, strictly increasing t.
+template <std::floating_point Real = double>
+using cubic_spline = detail::hermite_interpolant<Real, detail::cubic_spline_rule<Real>>;
 
 } // namespace gapless::interp

@@ -6,17 +6,41 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
-#include <span>
-#include <string>
-#include <utility>
 #include <vector>
 
 #include "gapless/interp/akima.hpp"
-#include "gapless/interp/concepts.hpp"
-#include "gapless/interp/detail/cubic_hermite.hpp"
-#include "gapless/interp/detail/knots.hpp"
+#include "gapless/interp/detail/hermite_interpolant.hpp"
 
 namespace gapless::interp {
+
+namespace detail {
+
+/// The modified Akima weights of MATLAB `makima` and Boost.Math 1.74 `makima`:
+/// |a − b| + |a + b|/2, no relative threshold, and slope 0 where the weights vanish.
+template <std::floating_point Real>
+struct makima_weights {
+  static Real weight(Real a, Real b) noexcept { return std::abs(a - b) + std::abs(a + b) / Real(2); }
+  static constexpr Real relative_threshold = Real(0);
+  static Real fallback(Real, Real) noexcept { return Real(0); }
+};
+
+/// The slope rule of `makima` (Moler 2019, Boost.Math `makima`; see `makima`).
+template <std::floating_point Real>
+struct makima_rule {
+  /// makima has no settings.
+  struct options {};
+  /// A piece between knots i and i+1 depends only on knots i−2 … i+3 (a knot's slope comes from the two secants on each side of it):
+  /// gap fillers build it over this many valid knots on each side of a gap and get the same
+  /// values as over the whole recording.
+  static constexpr std::size_t support_radius = 3;
+  static constexpr const char* name = "makima";
+
+  static std::vector<Real> slopes(const std::vector<Real>& t, const std::vector<Real>& x, const options&) {
+    return akima_slopes<makima_weights<Real>>(t, x);
+  }
+};
+
+} // namespace detail
 
 /// Modified Akima interpolant (C. Moler, "Makima piecewise cubic interpolation", MATLAB blog,
 /// 2019-04-29; MATLAB `makima`; Boost.Math 1.74 `boost::math::interpolators::makima`). With the
@@ -32,60 +56,6 @@ namespace gapless::interp {
 /// Preconditions: n ≥ 2 finite values at strictly increasing finite knots (checked).
 /// Complexity: O(n) to build, O(log n) per point, O(n + m) for m sorted points.
 template <std::floating_point Real = double>
-class makima {
-public:
-  using value_type = Real;
-  /// makima has no settings.
-  struct options {};
-  static constexpr std::size_t minimum_points = 2;
-  /// A piece between knots i and i+1 depends only on knots i−2 … i+3 (a knot's slope comes from the two secants on each side of it):
-  /// gap fillers build it over this many valid knots on each side of a gap and get the same
-  /// values as over the whole recording.
-  static constexpr std::size_t support_radius = 3;
-  static constexpr const char* name = "makima";
-
-  makima(std::vector<Real> t, std::vector<Real> x, options = {}) {
-    detail::check_knots<Real>(name, t, x, minimum_points);
-    std::vector<Real> m = slopes(t, x);
-    curve_ = detail::cubic_hermite<Real>(std::move(t), std::move(x), std::move(m));
-  }
-
-  Real operator()(Real v) const noexcept { return curve_(v); }
-  Real prime(Real v) const noexcept { return curve_.prime(v); }
-  Real double_prime(Real v) const noexcept { return curve_.double_prime(v); }
-  /// Evaluates at `points` (sorted for the O(n + m) walk) into `out` of the same size.
-  void evaluate(std::span<const Real> points, std::span<Real> out, derivative d = derivative::value) const {
-    gapless::detail::expects(points.size() == out.size(), [&] {
-      return std::string(name) + ": evaluate got " + std::to_string(points.size()) + " points but room for " +
-             std::to_string(out.size()) + " results; expected the same number";
-    });
-    curve_.evaluate(points, out, d);
-  }
-  std::span<const Real> knots() const noexcept { return curve_.knots(); }
-  std::span<const Real> values() const noexcept { return curve_.values(); }
-  /// The slopes at the knots.
-  std::span<const Real> slopes() const noexcept { return curve_.slopes(); }
-
-private:
-  static std::vector<Real> slopes(const std::vector<Real>& t, const std::vector<Real>& x) {
-    const std::size_t n = t.size();
-    if (n == 2) {
-      const Real delta = (x[1] - x[0]) / (t[1] - t[0]);
-      return {delta, delta};
-    }
-    const std::vector<Real> m = detail::extended_secants(t, x); // m[j] = δ_{j−2}
-    std::vector<Real> s(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Real before2 = m[i], before = m[i + 1], after = m[i + 2], after2 = m[i + 3];
-      const Real w1 = std::abs(after2 - after) + std::abs(after2 + after) / Real(2);
-      const Real w2 = std::abs(before - before2) + std::abs(before + before2) / Real(2);
-      const Real sum = w1 + w2;
-      s[i] = sum > Real(0) ? (w1 * before + w2 * after) / sum : Real(0);
-    }
-    return s;
-  }
-
-  detail::cubic_hermite<Real> curve_;
-};
+using makima = detail::hermite_interpolant<Real, detail::makima_rule<Real>>;
 
 } // namespace gapless::interp
