@@ -23,6 +23,7 @@ struct usage_error : std::runtime_error {
 void add_info(CLI::App& app);
 void add_convert(CLI::App& app);
 void add_fill(CLI::App& app);
+void add_filter(CLI::App& app);
 
 /// Reads a C3D file; errors name the file.
 c3d::recording load(const std::filesystem::path& path);

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   gapless::cli::add_info(app);
   gapless::cli::add_convert(app);
   gapless::cli::add_fill(app);
+  gapless::cli::add_filter(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

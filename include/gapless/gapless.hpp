@@ -7,3 +7,4 @@
 #include "gapless/core.hpp"
 #include "gapless/interp.hpp"
 #include "gapless/fill.hpp"
+#include "gapless/filter.hpp"

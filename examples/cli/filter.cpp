@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: MIT
+// gapless filter [--hampel K[,NSIGMA]] [--lowpass HZ | --auto-cutoff | --smooth gcv|mse|VARIANCE]
+//                [--order N] [--padding matlab|scipy] [--bridge] [--threads N] IN.c3d OUT.c3d
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gapless/filter.hpp>
+
+#include "cli.hpp"
+
+namespace gapless::cli {
+
+namespace {
+
+struct filter_options {
+  std::string in, out, hampel, smooth, padding = "matlab";
+  std::optional<double> lowpass;
+  int order = 4;
+  bool auto_cutoff = false, bridge = false;
+  unsigned threads = 1;
+};
+
+filter::hampel_options parse_hampel(const std::string& text) {
+  filter::hampel_options h;
+  std::istringstream s(text);
+  char comma = 0;
+  if (!(s >> h.half_window) || h.half_window < 0 || (s >> comma && (comma != ',' || !(s >> h.sigmas) || h.sigmas < 0)) ||
+      !s.eof())
+    throw usage_error("--hampel takes K or K,NSIGMA (e.g. 5 or 5,3), got \"" + text + "\"");
+  return h;
+}
+
+/// Noise variance of a channel from its second differences (for white noise of variance σ²,
+/// x[i−1] − 2x[i] + x[i+1] has variance 6σ²), robustly: (1.4826·MAD)² / 6. At mocap rates the
+/// movement's own curvature is far below the noise in the second difference.
+double noise_variance(const clip<double>& c) {
+  std::vector<double> d;
+  for (index_type ch = 0; ch < c.data().cols(); ++ch)
+    for (index_type r = 1; r + 1 < c.frames(); ++r) {
+      const double v = c.data()(r - 1, ch) - 2 * c.data()(r, ch) + c.data()(r + 1, ch);
+      if (std::isfinite(v)) d.push_back(v);
+    }
+  if (d.empty()) throw usage_error("--smooth mse: no three consecutive valid samples to estimate the noise from");
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double m = median(d);
+  for (auto& v : d) v = std::abs(v - m);
+  const double sigma6 = 1.4826 * median(d);
+  return sigma6 * sigma6 / 6.0;
+}
+
+filter::padding_policy padding_of(const std::string& name) {
+  if (name == "scipy") return filter::padding::scipy{};
+  return filter::padding::matlab{};
+}
+
+/// The longest valid run of marker `m`: [begin, end).
+std::pair<index_type, index_type> longest_run(const clip<double>& c, index_type m) {
+  std::pair<index_type, index_type> best{0, 0};
+  index_type row = 0;
+  const auto consider = [&](index_type b, index_type e) {
+    if (e - b > best.second - best.first) best = {b, e};
+  };
+  for (const gap& g : find_gaps(c, m)) {
+    consider(row, g.begin);
+    row = g.end;
+  }
+  consider(row, c.frames());
+  return best;
+}
+
+struct marker_line {
+  index_type spikes = 0, skipped = 0;
+  std::string cutoff = "-";
+};
+
+void run_filter(const filter_options& o) {
+  refuse_to_overwrite(o.in, o.out);
+  const int lowpass_modes = int(o.lowpass.has_value()) + int(o.auto_cutoff) + int(!o.smooth.empty());
+  if (lowpass_modes > 1) throw usage_error("choose one of --lowpass, --auto-cutoff and --smooth");
+  if (lowpass_modes == 0 && o.hampel.empty()) throw usage_error("nothing to do: give --hampel, --lowpass, --auto-cutoff or --smooth");
+  auto rec = load(o.in);
+  clip<double>& c = rec.points;
+  const filter::clip_filter_options clip_options{
+      .gaps = o.bridge ? filter::gap_handling::bridge : filter::gap_handling::per_run, .threads = o.threads};
+  std::vector<marker_line> lines(static_cast<std::size_t>(c.markers()));
+  const auto count_skipped = [&](const filter::filter_report& report) {
+    for (const auto& s : report.skipped) ++lines[static_cast<std::size_t>(s.marker_index)].skipped;
+  };
+
+  if (!o.hampel.empty()) {
+    auto [out, report] = filter::hampel(c, parse_hampel(o.hampel), clip_options);
+    for (const auto& r : report.replaced) ++lines[static_cast<std::size_t>(r.marker_index)].spikes;
+    std::cout << report.filter << ": replaced " << report.replaced.size() << " samples\n";
+    c = std::move(out);
+  }
+  const auto padding = padding_of(o.padding);
+  if (o.lowpass) {
+    const auto lowpass = filter::butterworth_lowpass<double>(o.order, *o.lowpass, c.rate());
+    auto [out, report] = filter::filtfilt(c, lowpass, padding, clip_options);
+    for (auto& l : lines) {
+      std::ostringstream s;
+      s << *o.lowpass << " Hz";
+      l.cutoff = s.str();
+    }
+    count_skipped(report);
+    c = std::move(out);
+  } else if (o.auto_cutoff) {
+    for (index_type m = 0; m < c.markers(); ++m) {
+      const auto [b, e] = longest_run(c, m);
+      const auto lowpass_at = [&](std::span<const double> x, double fc) {
+        return filter::filtfilt(filter::butterworth_lowpass<double>(o.order, fc, c.rate()), x, padding);
+      };
+      std::vector<std::span<const double>> channels;
+      for (int a = 0; a < 3; ++a)
+        channels.push_back(c.channel_span(m, static_cast<axis>(a)).subspan(static_cast<std::size_t>(b), static_cast<std::size_t>(e - b)));
+      const auto probe = filter::butterworth_lowpass<double>(o.order, 0.4 * c.rate(), c.rate());
+      if (static_cast<std::size_t>(e - b) < filter::minimum_length(probe, padding)) {
+        lines[static_cast<std::size_t>(m)].cutoff = "(too short)";
+        continue;
+      }
+      const auto analysis = filter::residual_analysis<double>(channels, c.rate(), lowpass_at);
+      const std::vector<std::string> name{c.marker_name(m)};
+      auto [out, report] = filter::filtfilt(c.select_markers(name),
+                                            filter::butterworth_lowpass<double>(o.order, analysis.cutoff_hz, c.rate()),
+                                            padding, clip_options);
+      c.marker(m) = out.marker(0);
+      std::ostringstream s;
+      s << std::fixed << std::setprecision(1) << analysis.cutoff_hz << " Hz";
+      lines[static_cast<std::size_t>(m)].cutoff = s.str();
+      lines[static_cast<std::size_t>(m)].skipped += static_cast<index_type>(report.skipped.size());
+    }
+  } else if (!o.smooth.empty()) {
+    filter::smoothing_spline<double>::options spline;
+    if (o.smooth == "gcv") {
+      spline.smoothing = filter::generalized_cross_validation{};
+    } else if (o.smooth == "mse") {
+      const double variance = noise_variance(c);
+      std::cout << "noise variance estimated from second differences: " << variance << " mm^2\n";
+      spline.smoothing = filter::predicted_mse{.variance = variance};
+    } else {
+      char* end = nullptr;
+      const double variance = std::strtod(o.smooth.c_str(), &end);
+      if (end == o.smooth.c_str() || *end != '\0' || !(variance > 0))
+        throw usage_error("--smooth takes gcv, mse or an error variance in mm^2, got \"" + o.smooth + "\"");
+      spline.smoothing = filter::given_variance{.variance = variance};
+    }
+    auto [out, report] = filter::smooth(c, spline, clip_options);
+    for (auto& l : lines) l.cutoff = "spline (" + o.smooth + ")";
+    count_skipped(report);
+    c = std::move(out);
+  }
+
+  std::size_t width = 6;
+  for (const auto& n : c.marker_names()) width = std::max(width, n.size());
+  std::cout << std::left << std::setw(static_cast<int>(width)) << "marker" << std::right << std::setw(8) << "spikes"
+            << std::setw(16) << "low-pass" << std::setw(14) << "runs skipped" << '\n';
+  for (index_type m = 0; m < c.markers(); ++m) {
+    const auto& l = lines[static_cast<std::size_t>(m)];
+    std::cout << std::left << std::setw(static_cast<int>(width)) << c.marker_name(m) << std::right << std::setw(8)
+              << l.spikes << std::setw(16) << l.cutoff << std::setw(14) << l.skipped << '\n';
+  }
+  save(rec, o.in, o.out);
+  std::cout << "wrote " << o.out << '\n';
+}
+
+} // namespace
+
+void add_filter(CLI::App& app) {
+  auto o = std::make_shared<filter_options>();
+  auto* sub = app.add_subcommand("filter", "Remove spikes and jitter: Hampel, zero-phase Butterworth, smoothing spline");
+  sub->add_option("--hampel", o->hampel, "Hampel despiking with half-window K (and NSIGMA, default 3): K[,NSIGMA]");
+  sub->add_option("--lowpass", o->lowpass, "Zero-phase Butterworth low-pass cutoff in Hz")->check(CLI::PositiveNumber);
+  sub->add_option("--order", o->order, "Butterworth order (1-10)")->check(CLI::Range(1, 10))->capture_default_str();
+  sub->add_option("--padding", o->padding, "filtfilt padding: matlab (3*order samples) or scipy (3*(order+1))")
+      ->check(CLI::IsMember({"matlab", "scipy"}))
+      ->capture_default_str();
+  sub->add_option("--smooth", o->smooth, "Smoothing spline: gcv, mse, or a given error variance in mm^2");
+  sub->add_flag("--auto-cutoff", o->auto_cutoff, "Choose the low-pass cutoff per marker by residual analysis (Winter)");
+  sub->add_flag("--bridge", o->bridge, "Fill gaps of up to 60 frames before filtering and put them back after");
+  sub->add_option("--threads", o->threads, "Threads to share the markers among")->check(CLI::Range(1u, 64u))->capture_default_str();
+  sub->add_option("IN", o->in, "C3D file to read")->required();
+  sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
+  sub->callback([o] { run_filter(*o); });
+}
+
+} // namespace gapless::cli

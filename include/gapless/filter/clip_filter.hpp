@@ -1,0 +1,261 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Filters applied to whole clips without spreading gaps: every valid run of every marker is
+/// filtered on its own (or, in bridge mode, gaps are filled first and put back after), runs
+/// too short for the filter are left as they are and reported, and the work is shared among
+/// threads by marker.
+
+#include <algorithm>
+#include <concepts>
+#include <exception>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/core/error.hpp"
+#include "gapless/core/gaps.hpp"
+#include "gapless/fill/channelwise.hpp"
+#include "gapless/filter/filtfilt.hpp"
+#include "gapless/filter/hampel.hpp"
+#include "gapless/filter/smoothing_spline.hpp"
+#include "gapless/filter/sos.hpp"
+#include "gapless/interp/cubic_spline.hpp"
+
+namespace gapless::filter {
+
+/// How a clip filter treats the gaps of a marker.
+enum class gap_handling {
+  /// Filter each valid run on its own, with its own padding (the default: nothing crosses a
+  /// gap, nothing is invented).
+  per_run,
+  /// Fill interior gaps of up to `bridge_max_gap_frames` with a not-a-knot spline, filter the
+  /// longer runs this makes, then put the gaps back (NaN): the filter sees continuous data,
+  /// the output still has exactly the input's gaps.
+  bridge
+};
+
+/// Options shared by the clip filters.
+struct clip_filter_options {
+  gap_handling gaps = gap_handling::per_run;
+  index_type bridge_max_gap_frames = 60;
+  /// Threads to share the markers among (1 = the calling thread only).
+  unsigned threads = 1;
+};
+
+/// A valid run that a filter left as it was.
+struct skipped_run {
+  std::string marker;
+  index_type marker_index = 0;
+  index_type begin = 0, end = 0; ///< rows [begin, end)
+  std::string reason;
+};
+
+/// A sample a despiking filter replaced.
+struct replaced_sample {
+  std::string marker;
+  index_type marker_index = 0;
+  index_type row = 0;
+  gapless::axis axis = gapless::axis::x;
+};
+
+/// What a clip filter did.
+struct filter_report {
+  std::string filter;
+  index_type filtered_runs = 0;
+  index_type bridged_gaps = 0;
+  std::vector<skipped_run> skipped;
+  std::vector<replaced_sample> replaced;
+};
+
+template <class Real>
+struct filter_result {
+  clip<Real> filtered;
+  filter_report report;
+};
+
+namespace detail {
+
+/// One marker's valid runs of at least `minimum_length` rows, and the shorter ones.
+struct marker_runs {
+  std::vector<std::pair<index_type, index_type>> kept, short_runs;
+};
+
+inline marker_runs valid_runs(const std::vector<gap>& gaps, index_type frames, index_type minimum_length) {
+  marker_runs runs;
+  index_type row = 0;
+  const auto add = [&](index_type b, index_type e) {
+    if (e <= b) return;
+    (e - b >= minimum_length ? runs.kept : runs.short_runs).emplace_back(b, e);
+  };
+  for (const gap& g : gaps) {
+    add(row, g.begin);
+    row = g.end;
+  }
+  add(row, frames);
+  return runs;
+}
+
+} // namespace detail
+
+/// Applies `run_filter` to every valid run of every marker of `in`.
+///
+/// `run_filter(channels, replaced)` filters in place the spans in `channels` — runs of equal
+/// length, several channels at once so that it can work across them (all the coordinates of
+/// all a thread's markers that share the same rows) — and appends to `replaced[c]` the
+/// indices, within the run, of samples it replaced (despiking filters; others leave them
+/// empty). It is called from several threads when `options.threads > 1`, on disjoint data.
+/// Runs shorter than `minimum_length` are skipped and reported. The output has exactly the
+/// input's frames, time base and gaps.
+template <std::floating_point Real, class RunFilter>
+filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, index_type minimum_length,
+                                      RunFilter&& run_filter, const clip_filter_options& options = {}) {
+  gapless::detail::expects(options.threads >= 1, [] { return std::string("clip_filter_options: threads must be at least 1"); });
+  // The output starts uninitialised; each thread copies and filters its own markers, so the
+  // copy is shared among the threads too.
+  filter_result<Real> result{clip<Real>(in.marker_names(), typename clip<Real>::matrix(in.frames(), in.data().cols()), in.time()),
+                             {std::move(name), 0, 0, {}, {}}};
+  clip<Real>& out = result.filtered;
+
+  // In bridge mode the filters read a filled copy; the gaps are put back from `in`.
+  std::optional<clip<Real>> bridged;
+  if (options.gaps == gap_handling::bridge) {
+    auto filled = fill::fill_gaps(in, fill::channelwise<interp::cubic_spline<Real>>{},
+                                  {.max_gap_frames = options.bridge_max_gap_frames});
+    bridged = std::move(filled.filled);
+    result.report.bridged_gaps = filled.report.filled_gaps();
+  }
+  const clip<Real>& source = bridged ? *bridged : in;
+
+  const auto thread_count = static_cast<index_type>(std::min<index_type>(options.threads, std::max<index_type>(in.markers(), 1)));
+  std::vector<detail::marker_runs> runs(static_cast<std::size_t>(in.markers()));
+  std::vector<std::vector<replaced_sample>> replaced(static_cast<std::size_t>(thread_count));
+  std::vector<index_type> filtered_runs(static_cast<std::size_t>(thread_count), 0);
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(thread_count));
+  // Markers are dealt to threads in contiguous blocks; each thread groups its runs by rows.
+  const auto work = [&](index_type part) {
+    try {
+      const index_type first = in.markers() * part / thread_count, last = in.markers() * (part + 1) / thread_count;
+      out.data().middleCols(3 * first, 3 * (last - first)) = source.data().middleCols(3 * first, 3 * (last - first));
+      for (index_type m = first; m < last; ++m)
+        runs[static_cast<std::size_t>(m)] = detail::valid_runs(find_gaps(source, m), in.frames(), minimum_length);
+      struct lane {
+        index_type marker;
+        int axis;
+      };
+      std::map<std::pair<index_type, index_type>, std::vector<lane>> groups;
+      for (index_type m = first; m < last; ++m)
+        for (const auto& run : runs[static_cast<std::size_t>(m)].kept) {
+          auto& g = groups[run];
+          for (int a = 0; a < 3; ++a) g.push_back({m, a});
+          ++filtered_runs[static_cast<std::size_t>(part)];
+        }
+      std::vector<std::span<Real>> channels;
+      std::vector<std::vector<index_type>> changed;
+      for (const auto& [rows, lanes] : groups) {
+        channels.clear();
+        for (const lane& l : lanes)
+          channels.push_back(out.channel_span(l.marker, static_cast<axis>(l.axis))
+                                 .subspan(static_cast<std::size_t>(rows.first), static_cast<std::size_t>(rows.second - rows.first)));
+        changed.assign(lanes.size(), {});
+        run_filter(std::span<const std::span<Real>>(channels), std::span<std::vector<index_type>>(changed));
+        for (std::size_t c = 0; c < lanes.size(); ++c)
+          for (const index_type i : changed[c])
+            replaced[static_cast<std::size_t>(part)].push_back(
+                {in.marker_name(lanes[c].marker), lanes[c].marker, rows.first + i, static_cast<axis>(lanes[c].axis)});
+      }
+    } catch (...) {
+      errors[static_cast<std::size_t>(part)] = std::current_exception();
+    }
+  };
+  if (thread_count == 1) {
+    work(0);
+  } else {
+    std::vector<std::jthread> pool;
+    for (index_type part = 1; part < thread_count; ++part) pool.emplace_back(work, part);
+    work(0);
+  } // the jthreads join here
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  // Gaps back where they were (bridge mode), reports in marker order.
+  if (bridged)
+    for (index_type i = 0; i < in.data().size(); ++i)
+      if (std::isnan(in.data().data()[i])) out.data().data()[i] = in.data().data()[i];
+  for (index_type m = 0; m < in.markers(); ++m)
+    for (const auto& [b, e] : runs[static_cast<std::size_t>(m)].short_runs)
+      result.report.skipped.push_back({in.marker_name(m), m, b, e,
+                                       "run of " + std::to_string(e - b) + " frames is shorter than the " +
+                                           std::to_string(minimum_length) + " the filter needs"});
+  for (index_type part = 0; part < thread_count; ++part) {
+    result.report.filtered_runs += filtered_runs[static_cast<std::size_t>(part)];
+    for (auto& r : replaced[static_cast<std::size_t>(part)]) result.report.replaced.push_back(std::move(r));
+  }
+  std::stable_sort(result.report.replaced.begin(), result.report.replaced.end(),
+                   [](const replaced_sample& a, const replaced_sample& b) {
+                     return a.marker_index != b.marker_index ? a.marker_index < b.marker_index : a.row < b.row;
+                   });
+  return result;
+}
+
+/// Zero-phase filtering of a whole clip: `filtfilt(filter, run, padding)` on every valid run
+/// of every channel (all the channels sharing a run are filtered together by
+/// `filtfilt_many`). Runs shorter than `minimum_length(filter, padding)` are left and reported.
+template <std::floating_point Real>
+filter_result<Real> filtfilt(const clip<Real>& in, const sos<Real>& filter, const padding_policy& padding = padding::matlab{},
+                             const clip_filter_options& options = {}) {
+  const auto minimum = static_cast<index_type>(minimum_length(filter, padding));
+  return filter_valid_runs(
+      in, "filtfilt (" + std::to_string(filter.size()) + " sections)", minimum,
+      [&](std::span<const std::span<Real>> channels, std::span<std::vector<index_type>>) {
+        filtfilt_many(filter, channels, padding);
+      },
+      options);
+}
+
+/// Hampel despiking of a whole clip (MATLAB `hampel` on every valid run of every channel);
+/// the report lists every sample replaced.
+template <std::floating_point Real>
+filter_result<Real> hampel(const clip<Real>& in, const hampel_options& hampel_settings,
+                           const clip_filter_options& options = {}) {
+  return filter_valid_runs(
+      in, "hampel (k = " + std::to_string(hampel_settings.half_window) + ")", 1,
+      [&](std::span<const std::span<Real>> channels, std::span<std::vector<index_type>> replaced) {
+        for (std::size_t c = 0; c < channels.size(); ++c) {
+          auto h = filter::hampel(std::span<const Real>(channels[c]), hampel_settings);
+          std::copy(h.filtered.begin(), h.filtered.end(), channels[c].begin());
+          replaced[c] = std::move(h.replaced);
+        }
+      },
+      options);
+}
+
+/// Smoothing-spline filtering of a whole clip: every valid run of every channel replaced by
+/// its smoothing spline's values (`filter::smooth` over t in seconds, so λ and variances are
+/// in mm and s). Runs shorter than 2·m samples (4 for cubic, 6 for quintic) are left and
+/// reported.
+template <std::floating_point Real>
+filter_result<Real> smooth(const clip<Real>& in, const typename smoothing_spline<Real>::options& spline_options,
+                           const clip_filter_options& options = {}) {
+  const index_type minimum = 2 * static_cast<index_type>(spline_options.order);
+  const double rate = in.rate();
+  return filter_valid_runs(
+      in, "smoothing spline", minimum,
+      [&](std::span<const std::span<Real>> channels, std::span<std::vector<index_type>>) {
+        if (channels.empty()) return;
+        std::vector<Real> t(channels[0].size());
+        for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<Real>(double(i) / rate);
+        for (const auto& channel : channels) {
+          const auto fitted = filter::smooth<Real>(t, std::vector<Real>(channel.begin(), channel.end()), spline_options);
+          std::copy(fitted.begin(), fitted.end(), channel.begin());
+        }
+      },
+      options);
+}
+
+} // namespace gapless::filter
