@@ -152,3 +152,22 @@ TEST_CASE_TEMPLATE("clip smoothing spline: noise reduced, gaps kept, short runs 
   }
   CHECK(smooth_error < 0.5 * raw_error);
 }
+
+TEST_CASE_TEMPLATE("clip remove_spikes: injected spikes replaced and reported, clean markers untouched", Real, float,
+                   double) {
+  auto raw = noisy_clip<Real>(400, 4);
+  const auto clean = raw;
+  raw.data()(120, 3 * 2 + 0) += Real(30);  // marker 2, x
+  raw.data()(300, 3 * 0 + 1) -= Real(45);  // marker 0, y
+  cut(raw, 3, 200, 230);
+  const auto [out, report] = filter::remove_spikes(raw, {}, {.threads = 2});
+  CHECK(same_gaps(raw, out));
+  REQUIRE(report.replaced.size() == 2);
+  CHECK(report.replaced[0].marker == "M0");
+  CHECK(report.replaced[0].row == 300);
+  CHECK(report.replaced[0].axis == axis::y);
+  CHECK(report.replaced[1].marker == "M2");
+  CHECK(report.replaced[1].row == 120);
+  CHECK(std::abs(double(out.data()(120, 6) - clean.data()(120, 6))) < 3.0);
+  CHECK(out.marker(1) == raw.marker(1));
+}

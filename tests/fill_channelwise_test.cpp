@@ -4,6 +4,8 @@
 #include <gapless/fill.hpp>
 #include <gapless/interp.hpp>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -18,6 +20,7 @@ using gapless::fill::channelwise;
 using gapless::fill::edge_policy;
 using gapless::fill::fill_gaps;
 using gapless::fill::gap_outcome;
+using gapless::testing::valid_samples_unchanged;
 
 namespace {
 
@@ -44,15 +47,6 @@ void cut(clip<Real>& c, Index m, Index begin, Index end) {
   for (Index r = begin; r < end; ++r) c.set_gap(r, m);
 }
 
-/// Every coordinate that was valid in `raw` is bit-identical in `filled`.
-template <class Real>
-bool valid_samples_unchanged(const clip<Real>& raw, const clip<Real>& filled) {
-  for (Index i = 0; i < raw.data().size(); ++i) {
-    const Real a = raw.data().data()[i], b = filled.data().data()[i];
-    if (!std::isnan(a) && std::memcmp(&a, &b, sizeof(Real)) != 0) return false;
-  }
-  return true;
-}
 
 template <class Real>
 bool all_valid(const clip<Real>& c, Index m, Index begin, Index end) {

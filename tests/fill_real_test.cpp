@@ -8,6 +8,7 @@
 #include <gapless/interp.hpp>
 
 #include "c3d/c3d.hpp"
+#include "test_support.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -22,31 +23,18 @@ using Index = gapless::index_type;
 using gapless::clip;
 using gapless::fill::channelwise;
 using gapless::fill::fill_gaps;
+using gapless::testing::have_real_data;
+using gapless::testing::valid_samples_unchanged;
 
 namespace {
 
-const std::filesystem::path data_dir{GAPLESS_C3D_DATA_DIR};
-
-bool have_data() {
-  if (std::filesystem::is_directory(data_dir)) return true;
-  MESSAGE("SKIPPED: the real recordings are absent (" << data_dir.string() << ")");
-  return false;
-}
 
 template <class Real>
 clip<Real> load(const std::string& name) {
-  const auto points = gapless::c3d::read(data_dir / name).points;
+  const auto points = gapless::c3d::read(gapless::testing::real_data_dir() / name).points;
   return clip<Real>(points.marker_names(), points.data().template cast<Real>(), points.time());
 }
 
-template <class Real>
-bool valid_samples_unchanged(const clip<Real>& raw, const clip<Real>& filled) {
-  for (Index i = 0; i < raw.data().size(); ++i) {
-    const Real a = raw.data().data()[i], b = filled.data().data()[i];
-    if (!std::isnan(a) && std::memcmp(&a, &b, sizeof(Real)) != 0) return false;
-  }
-  return true;
-}
 
 /// Mean 3-D error (mm) over the marker-frames that are gaps in `raw`.
 template <class Real>
@@ -77,7 +65,7 @@ void for_each_method(Fn&& fn) {
 } // namespace
 
 TEST_CASE_TEMPLATE("real gap with known truth: RSHO of the tennis serve", Real, float, double) {
-  if (!have_data()) return;
+  if (!have_real_data()) return;
   const auto raw = load<Real>("kinematics_tennis_serve_nan.c3d");
   const auto truth = load<Real>("kinematics_tennis_serve.c3d");
   Index rsho = -1; // the labels carry the subject's name: "Derrick:RSHO"
@@ -106,7 +94,7 @@ TEST_CASE_TEMPLATE("real gap with known truth: RSHO of the tennis serve", Real, 
 }
 
 TEST_CASE_TEMPLATE("artificial gaps in complete real recordings", Real, float, double) {
-  if (!have_data()) return;
+  if (!have_real_data()) return;
   // Complete recordings at >= 100 Hz; gaps of 0.05 s and 0.1 s cut into every marker that
   // moves, at random positions (fixed seed), one gap per marker.
   for (const std::string name : {"test1.c3d", "golfswing1.c3d", "Sample_Jump2.c3d", "M1_02_v2_gest1_sample0.c3d"}) {

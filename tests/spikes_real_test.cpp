@@ -8,6 +8,7 @@
 #include <gapless/filter/spikes.hpp>
 
 #include "c3d/c3d.hpp"
+#include "test_support.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,17 +26,10 @@ namespace filter = gapless::filter;
 
 namespace {
 
-const std::filesystem::path data_dir{GAPLESS_C3D_DATA_DIR};
-
-bool have_data() {
-  if (std::filesystem::is_directory(data_dir)) return true;
-  MESSAGE("SKIPPED: the real recordings are absent (" << data_dir.string() << ")");
-  return false;
-}
 
 template <class Real>
 std::vector<std::vector<Real>> channels_of(const std::string& name) {
-  const auto points = gapless::c3d::read(data_dir / name).points;
+  const auto points = gapless::c3d::read(gapless::testing::real_data_dir() / name).points;
   std::vector<std::vector<Real>> out;
   for (Index c = 0; c < points.data().cols(); ++c) {
     std::vector<Real> ch(static_cast<std::size_t>(points.frames()));
@@ -132,7 +126,7 @@ void check_recording(const std::string& name, std::size_t expected_baseline) {
 
 TEST_CASE_TEMPLATE("remove_spikes finds injected 20-50 mm spikes in real recordings, and nothing else", Real, float,
                    double) {
-  if (!have_data()) return;
+  if (!gapless::testing::have_real_data()) return;
   for (const char* name : {"test1.c3d", "golfswing1.c3d", "Sample_Jump2.c3d", "M1_02_v2_gest1_sample0.c3d",
                            "Vicon.c3d", "Qualisys.c3d"}) {
     CAPTURE(name);
@@ -141,7 +135,7 @@ TEST_CASE_TEMPLATE("remove_spikes finds injected 20-50 mm spikes in real recordi
 }
 
 TEST_CASE_TEMPLATE("the 50 Hz tennis serve: genuine motion looks like spikes at that rate", Real, float, double) {
-  if (!have_data()) return;
+  if (!gapless::testing::have_real_data()) return;
   // At 50 Hz the racket-side markers move up to ~100 mm off the cubic through their
   // neighbours, so the untouched recording already has detections (reported, pinned here);
   // injected spikes are still all found and nothing beyond those is replaced.
@@ -154,7 +148,7 @@ TEST_CASE_TEMPLATE("the 50 Hz tennis serve: genuine motion looks like spikes at 
 }
 
 TEST_CASE_TEMPLATE("plain Hampel on raw positions is not enough on real data", Real, float, double) {
-  if (!have_data()) return;
+  if (!gapless::testing::have_real_data()) return;
   // The reason remove_spikes works on residuals: MATLAB-style Hampel (k = 5, 3 σ) on the
   // positions of an untouched recording replaces many genuine samples.
   const auto channels = channels_of<Real>("golfswing1.c3d");

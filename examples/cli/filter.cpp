@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// gapless filter [--hampel K[,NSIGMA]] [--lowpass HZ | --auto-cutoff | --smooth gcv|mse|VARIANCE]
+// gapless filter [--despike] [--hampel K[,NSIGMA]] [--lowpass HZ | --auto-cutoff | --smooth gcv|mse|VARIANCE]
 //                [--order N] [--padding matlab|scipy] [--bridge] [--threads N] IN.c3d OUT.c3d
 #include <algorithm>
 #include <cmath>
@@ -24,7 +24,7 @@ struct filter_options {
   std::string in, out, hampel, smooth, padding = "matlab";
   std::optional<double> lowpass;
   int order = 4;
-  bool auto_cutoff = false, bridge = false;
+  bool auto_cutoff = false, bridge = false, despike = false;
   unsigned threads = 1;
 };
 
@@ -88,7 +88,8 @@ void run_filter(const filter_options& o) {
   refuse_to_overwrite(o.in, o.out);
   const int lowpass_modes = int(o.lowpass.has_value()) + int(o.auto_cutoff) + int(!o.smooth.empty());
   if (lowpass_modes > 1) throw usage_error("choose one of --lowpass, --auto-cutoff and --smooth");
-  if (lowpass_modes == 0 && o.hampel.empty()) throw usage_error("nothing to do: give --hampel, --lowpass, --auto-cutoff or --smooth");
+  if (lowpass_modes == 0 && o.hampel.empty() && !o.despike)
+    throw usage_error("nothing to do: give --despike, --hampel, --lowpass, --auto-cutoff or --smooth");
   auto rec = load(o.in);
   clip<double>& c = rec.points;
   const filter::clip_filter_options clip_options{
@@ -98,12 +99,13 @@ void run_filter(const filter_options& o) {
     for (const auto& s : report.skipped) ++lines[static_cast<std::size_t>(s.marker_index)].skipped;
   };
 
-  if (!o.hampel.empty()) {
-    auto [out, report] = filter::hampel(c, parse_hampel(o.hampel), clip_options);
-    for (const auto& r : report.replaced) ++lines[static_cast<std::size_t>(r.marker_index)].spikes;
-    std::cout << report.filter << ": replaced " << report.replaced.size() << " samples\n";
-    c = std::move(out);
-  }
+  const auto count_spikes = [&](filter::filter_result<double>&& result) {
+    for (const auto& r : result.report.replaced) ++lines[static_cast<std::size_t>(r.marker_index)].spikes;
+    std::cout << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
+    c = std::move(result.filtered);
+  };
+  if (o.despike) count_spikes(filter::remove_spikes(c, {}, clip_options));
+  if (!o.hampel.empty()) count_spikes(filter::hampel(c, parse_hampel(o.hampel), clip_options));
   const auto padding = padding_of(o.padding);
   if (o.lowpass) {
     const auto lowpass = filter::butterworth_lowpass<double>(o.order, *o.lowpass, c.rate());
@@ -179,6 +181,8 @@ void run_filter(const filter_options& o) {
 void add_filter(CLI::App& app) {
   auto o = std::make_shared<filter_options>();
   auto* sub = app.add_subcommand("filter", "Remove spikes and jitter: Hampel, zero-phase Butterworth, smoothing spline");
+  sub->add_flag("--despike", o->despike,
+                "Remove spikes: samples far from the cubic through their neighbours (robust on real movement)");
   sub->add_option("--hampel", o->hampel, "Hampel despiking with half-window K (and NSIGMA, default 3): K[,NSIGMA]");
   sub->add_option("--lowpass", o->lowpass, "Zero-phase Butterworth low-pass cutoff in Hz")->check(CLI::PositiveNumber);
   sub->add_option("--order", o->order, "Butterworth order (1-10)")->check(CLI::Range(1, 10))->capture_default_str();

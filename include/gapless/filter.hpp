@@ -13,6 +13,4 @@
 #include "gapless/filter/residual_analysis.hpp"
 #include "gapless/filter/smoothing_spline.hpp"
 #include "gapless/filter/sos.hpp"
-#if __has_include("gapless/filter/spikes.hpp")
 #include "gapless/filter/spikes.hpp"
-#endif

@@ -38,6 +38,19 @@ check "convert keeps the gap report" bash -c \
   "'$gapless' convert '$work/raw.c3d' '$work/converted.c3d' >/dev/null &&
    diff <('$gapless' info --json '$work/raw.c3d' | grep -v '\"file\"') <('$gapless' info --json '$work/converted.c3d' | grep -v '\"file\"')"
 
+check "filter --lowpass keeps exactly the input's gaps" bash -c \
+  "'$gapless' filter --lowpass 6 '$work/raw.c3d' '$work/lowpassed.c3d' >/dev/null &&
+   diff <('$gapless' info --json '$work/raw.c3d' | grep -v '\"file\"') <('$gapless' info --json '$work/lowpassed.c3d' | grep -v '\"file\"')"
+check "filter --despike --hampel --lowpass --threads 2 reports per marker" bash -c \
+  "'$gapless' filter --despike --hampel 5,3 --lowpass 8 --threads 2 '$work/raw.c3d' '$work/cleaned.c3d' | grep -q '^RIDX3 '"
+check "filter --auto-cutoff prints the cutoff it chose" bash -c \
+  "'$gapless' filter --auto-cutoff '$work/raw.c3d' '$work/auto.c3d' | grep -Eq '^RELB +0 +[0-9.]+ Hz'"
+check "filter --smooth gcv and --bridge run" bash -c \
+  "'$gapless' filter --smooth gcv --bridge '$work/raw.c3d' '$work/smooth.c3d' | grep -q 'spline (gcv)'"
+fails_with "filter with nothing to do" "nothing to do" "$gapless" filter "$work/raw.c3d" "$work/x.c3d"
+fails_with "filter cutoff above Nyquist" "Nyquist" "$gapless" filter --lowpass 60 "$work/raw.c3d" "$work/x.c3d"
+fails_with "filter with two low-pass modes" "choose one" "$gapless" filter --lowpass 6 --smooth gcv "$work/raw.c3d" "$work/x.c3d"
+fails_with "filter refuses to overwrite its input" "refusing to overwrite" "$gapless" filter --lowpass 6 "$work/raw.c3d" "$work/raw.c3d"
 fails_with "fill refuses to overwrite its input" "refusing to overwrite" "$gapless" fill "$work/raw.c3d" "$work/raw.c3d"
 fails_with "convert refuses to overwrite its input" "refusing to overwrite" "$gapless" convert "$work/raw.c3d" "$work/./raw.c3d"
 check "the input is unchanged" cmp "$work/raw.c3d" "$work/raw.copy"

@@ -24,6 +24,7 @@
 #include "gapless/filter/filtfilt.hpp"
 #include "gapless/filter/hampel.hpp"
 #include "gapless/filter/smoothing_spline.hpp"
+#include "gapless/filter/spikes.hpp"
 #include "gapless/filter/sos.hpp"
 #include "gapless/interp/cubic_spline.hpp"
 
@@ -218,21 +219,48 @@ filter_result<Real> filtfilt(const clip<Real>& in, const sos<Real>& filter, cons
       options);
 }
 
-/// Hampel despiking of a whole clip (MATLAB `hampel` on every valid run of every channel);
-/// the report lists every sample replaced.
-template <std::floating_point Real>
-filter_result<Real> hampel(const clip<Real>& in, const hampel_options& hampel_settings,
-                           const clip_filter_options& options = {}) {
+namespace detail {
+
+/// Runs a one-channel despiker on every valid run; `replaced_of(result)` names the indices it
+/// replaced.
+template <class Real, class Despike, class ReplacedOf>
+filter_result<Real> despike_runs(const clip<Real>& in, std::string name, Despike&& despike, ReplacedOf&& replaced_of,
+                                 const clip_filter_options& options) {
   return filter_valid_runs(
-      in, "hampel (k = " + std::to_string(hampel_settings.half_window) + ")", 1,
+      in, std::move(name), 1,
       [&](std::span<const std::span<Real>> channels, std::span<std::vector<index_type>> replaced) {
         for (std::size_t c = 0; c < channels.size(); ++c) {
-          auto h = filter::hampel(std::span<const Real>(channels[c]), hampel_settings);
-          std::copy(h.filtered.begin(), h.filtered.end(), channels[c].begin());
-          replaced[c] = std::move(h.replaced);
+          auto r = despike(std::span<const Real>(channels[c]));
+          std::copy(r.filtered.begin(), r.filtered.end(), channels[c].begin());
+          replaced[c] = std::move(replaced_of(r));
         }
       },
       options);
+}
+
+} // namespace detail
+
+/// Hampel despiking of a whole clip (MATLAB `hampel` on every valid run of every channel);
+/// the report lists every sample replaced. On real recordings plain Hampel also replaces
+/// samples of fast genuine movement; `remove_spikes` is the despiker to use there.
+template <std::floating_point Real>
+filter_result<Real> hampel(const clip<Real>& in, const hampel_options& hampel_settings,
+                           const clip_filter_options& options = {}) {
+  return detail::despike_runs(
+      in, "hampel (k = " + std::to_string(hampel_settings.half_window) + ")",
+      [&](std::span<const Real> x) { return filter::hampel(x, hampel_settings); },
+      [](auto& r) -> auto& { return r.replaced; }, options);
+}
+
+/// Spike removal of a whole clip with the local-cubic residual detector (`remove_spikes` on
+/// every valid run of every channel); the report lists every sample replaced.
+template <std::floating_point Real>
+filter_result<Real> remove_spikes(const clip<Real>& in, const spike_options& spike_settings = {},
+                                  const clip_filter_options& options = {}) {
+  return detail::despike_runs(
+      in, "remove_spikes (k = " + std::to_string(spike_settings.half_window) + ")",
+      [&](std::span<const Real> x) { return filter::remove_spikes(x, spike_settings); },
+      [](auto& r) -> auto& { return r.spikes; }, options);
 }
 
 /// Smoothing-spline filtering of a whole clip: every valid run of every channel replaced by
