@@ -7,6 +7,7 @@
 /// threads by marker.
 
 #include <algorithm>
+#include <cmath>
 #include <concepts>
 #include <exception>
 #include <map>
