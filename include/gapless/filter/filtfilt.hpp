@@ -288,16 +288,9 @@ void filtfilt_in_place(const sos<Real>& filter, std::span<Real> x, const padding
 template <std::floating_point Real>
 [[nodiscard]] std::vector<Real> filtfilt(const sos<Real>& filter, std::span<const Real> x,
                                          const padding_policy& policy = padding::matlab{}) {
-  const auto pad = detail::resolve(filter, policy);
-  detail::expects_length(x.size(), pad);
-  const auto zi = sosfilt_zi(filter);
-  const std::size_t p = pad.kind == detail::extension::none ? 0 : pad.length;
-  std::vector<Real> buffer(x.size() + 2 * p);
-  detail::extend(x.data(), x.size(), pad, buffer.data());
-  detail::forward_backward(filter, zi, buffer.data(), buffer.size(), p);
-  std::copy(buffer.begin() + std::ptrdiff_t(p), buffer.begin() + std::ptrdiff_t(p + x.size()), buffer.begin());
-  buffer.resize(x.size());
-  return buffer;
+  std::vector<Real> y(x.begin(), x.end());
+  filtfilt_in_place(filter, std::span<Real>(y), policy);
+  return y;
 }
 
 /// `std::vector` overload of `filtfilt` (template deduction does not convert a vector to a span).
