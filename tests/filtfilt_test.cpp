@@ -17,6 +17,7 @@
 #include <span>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace filter = gapless::filter;
@@ -242,8 +243,10 @@ TEST_CASE_TEMPLATE("filtfilt: DC passes unchanged; in-place equals the copy", Re
 }
 
 TEST_CASE_TEMPLATE("filtfilt_many equals filtfilt channel by channel, bit for bit", Real, float, double) {
-  const std::size_t n = 257;
-  for (std::size_t channels : {std::size_t(1), std::size_t(5), std::size_t(37), std::size_t(70)}) {
+  // Lengths and channel counts on and off the multiples of the 8- and 16-wide register transposes.
+  for (const auto& shape : std::vector<std::pair<std::size_t, std::size_t>>{{257, 1}, {257, 5}, {257, 37}, {257, 70}, {1024, 16}, {1024, 17}, {95, 33}}) {
+    const std::size_t n = shape.first, channels = shape.second;
+    CAPTURE(n);
     CAPTURE(channels);
     std::vector<std::vector<Real>> data;
     for (std::size_t c = 0; c < channels; ++c) data.push_back(noise<Real>(n, unsigned(100 + c), double(c) * 10.0));
@@ -265,6 +268,27 @@ TEST_CASE_TEMPLATE("filtfilt_many equals filtfilt channel by channel, bit for bi
   std::vector<std::span<Real>> none;
   CHECK_NOTHROW(filter::filtfilt_many(filter::butterworth_lowpass<Real>(4, 6.0, 100.0),
                                       std::span<const std::span<Real>>(none)));
+}
+
+TEST_CASE_TEMPLATE("filtfilt_many into separate outputs leaves the inputs and equals in place", Real, float, double) {
+  const auto f = filter::butterworth_lowpass<Real>(4, 6.0, 100.0);
+  std::vector<std::vector<Real>> data, outputs(21, std::vector<Real>(300, Real(-1)));
+  for (unsigned c = 0; c < 21; ++c) data.push_back(noise<Real>(300, 7 + c, 5.0 * c));
+  const auto original = data;
+  std::vector<std::span<const Real>> in;
+  std::vector<std::span<Real>> out, self;
+  for (std::size_t c = 0; c < data.size(); ++c) {
+    in.emplace_back(data[c]);
+    out.emplace_back(outputs[c]);
+  }
+  filter::filtfilt_many(f, std::span<const std::span<const Real>>(in), std::span<const std::span<Real>>(out), padding::scipy{});
+  CHECK(data == original);
+  for (auto& v : data) self.emplace_back(v);
+  filter::filtfilt_many(f, std::span<const std::span<Real>>(self), padding::scipy{});
+  CHECK(outputs == data);
+  out.pop_back();
+  CHECK_THROWS_WITH_AS(filter::filtfilt_many(f, std::span<const std::span<const Real>>(in), std::span<const std::span<Real>>(out)),
+                       doctest::Contains("21 inputs but 20 outputs"), gapless::invalid_argument);
 }
 
 TEST_CASE_TEMPLATE("filtfilt: pad lengths, minimum lengths and too-short signals", Real, float, double) {
@@ -299,7 +323,7 @@ TEST_CASE_TEMPLATE("filtfilt: pad lengths, minimum lengths and too-short signals
   std::vector<Real> a(20, Real(1)), b(21, Real(1));
   std::vector<std::span<Real>> spans{std::span<Real>(a), std::span<Real>(b)};
   CHECK_THROWS_WITH_AS(filter::filtfilt_many(even_order, std::span<const std::span<Real>>(spans)),
-                       doctest::Contains("channel 1 has 21 samples but channel 0 has 20"), gapless::invalid_argument);
+                       doctest::Contains("channel 1 has 21 input and 21 output samples but channel 0 has 20"), gapless::invalid_argument);
 
   filter::sos_state<Real> wrong(1);
   CHECK_THROWS_WITH_AS((void)filter::sosfilt(even_order, x, wrong),

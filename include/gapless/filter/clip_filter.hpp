@@ -107,19 +107,21 @@ inline marker_runs valid_runs(const std::vector<gap>& gaps, index_type frames, i
 
 /// Applies `run_filter` to every valid run of every marker of `in`.
 ///
-/// `run_filter(channels, replaced)` filters in place the spans in `channels` — runs of equal
-/// length, several channels at once so that it can work across them (all the coordinates of
-/// all a thread's markers that share the same rows) — and appends to `replaced[c]` the
-/// indices, within the run, of samples it replaced (despiking filters; others leave them
-/// empty). It is called from several threads when `options.threads > 1`, on disjoint data.
+/// `run_filter(inputs, outputs, replaced)` writes into `outputs[c]` the filtered `inputs[c]`
+/// — runs of equal length, several channels at once so that it can work across them (all the
+/// coordinates of all a thread's markers that share the same rows) — and appends to
+/// `replaced[c]` the indices, within the run, of samples it replaced (despiking filters;
+/// others leave them empty). Inputs and outputs never overlap. It is called from several
+/// threads when `options.threads > 1`, on disjoint data.
 /// Runs shorter than `minimum_length` are skipped and reported. The output has exactly the
 /// input's frames, time base and gaps.
 template <std::floating_point Real, class RunFilter>
 filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, index_type minimum_length,
                                       RunFilter&& run_filter, const clip_filter_options& options = {}) {
   gapless::detail::expects(options.threads >= 1, [] { return std::string("clip_filter_options: threads must be at least 1"); });
-  // The output starts uninitialised; each thread copies and filters its own markers, so the
-  // copy is shared among the threads too.
+  // The output starts uninitialised: each thread writes its own markers, the filtered runs
+  // straight from the filter and the rest (gaps, skipped runs) copied, so every sample is
+  // read once and written once.
   filter_result<Real> result{clip<Real>(in.marker_names(), typename clip<Real>::matrix(in.frames(), in.data().cols()), in.time()),
                              {std::move(name), 0, 0, {}, {}}};
   clip<Real>& out = result.filtered;
@@ -143,9 +145,19 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
   const auto work = [&](index_type part) {
     try {
       const index_type first = in.markers() * part / thread_count, last = in.markers() * (part + 1) / thread_count;
-      out.data().middleCols(3 * first, 3 * (last - first)) = source.data().middleCols(3 * first, 3 * (last - first));
-      for (index_type m = first; m < last; ++m)
-        runs[static_cast<std::size_t>(m)] = detail::valid_runs(find_gaps(source, m), in.frames(), minimum_length);
+      for (index_type m = first; m < last; ++m) {
+        auto& r = runs[static_cast<std::size_t>(m)];
+        r = detail::valid_runs(find_gaps(source, m), in.frames(), minimum_length);
+        index_type row = 0; // copy what no filter writes: the rows between kept runs
+        const auto copy_until = [&](index_type end) {
+          if (end > row) out.data().block(row, 3 * m, end - row, 3) = source.data().block(row, 3 * m, end - row, 3);
+        };
+        for (const auto& [b, e] : r.kept) {
+          copy_until(b);
+          row = e;
+        }
+        copy_until(in.frames());
+      }
       struct lane {
         index_type marker;
         int axis;
@@ -157,15 +169,20 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
           for (int a = 0; a < 3; ++a) g.push_back({m, a});
           ++filtered_runs[static_cast<std::size_t>(part)];
         }
-      std::vector<std::span<Real>> channels;
+      std::vector<std::span<const Real>> inputs;
+      std::vector<std::span<Real>> outputs;
       std::vector<std::vector<index_type>> changed;
       for (const auto& [rows, lanes] : groups) {
-        channels.clear();
-        for (const lane& l : lanes)
-          channels.push_back(out.channel_span(l.marker, static_cast<axis>(l.axis))
-                                 .subspan(static_cast<std::size_t>(rows.first), static_cast<std::size_t>(rows.second - rows.first)));
+        inputs.clear();
+        outputs.clear();
+        const auto offset = static_cast<std::size_t>(rows.first), length = static_cast<std::size_t>(rows.second - rows.first);
+        for (const lane& l : lanes) {
+          inputs.push_back(source.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
+          outputs.push_back(out.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
+        }
         changed.assign(lanes.size(), {});
-        run_filter(std::span<const std::span<Real>>(channels), std::span<std::vector<index_type>>(changed));
+        run_filter(std::span<const std::span<const Real>>(inputs), std::span<const std::span<Real>>(outputs),
+                   std::span<std::vector<index_type>>(changed));
         for (std::size_t c = 0; c < lanes.size(); ++c)
           for (const index_type i : changed[c])
             replaced[static_cast<std::size_t>(part)].push_back(
@@ -214,9 +231,8 @@ filter_result<Real> filtfilt(const clip<Real>& in, const sos<Real>& filter, cons
   const auto minimum = static_cast<index_type>(minimum_length(filter, padding));
   return filter_valid_runs(
       in, "filtfilt (" + std::to_string(filter.size()) + " sections)", minimum,
-      [&](std::span<const std::span<Real>> channels, std::span<std::vector<index_type>>) {
-        filtfilt_many(filter, channels, padding);
-      },
+      [&](std::span<const std::span<const Real>> inputs, std::span<const std::span<Real>> outputs,
+          std::span<std::vector<index_type>>) { filtfilt_many(filter, inputs, outputs, padding); },
       options);
 }
 
@@ -229,10 +245,11 @@ filter_result<Real> despike_runs(const clip<Real>& in, std::string name, Despike
                                  const clip_filter_options& options) {
   return filter_valid_runs(
       in, std::move(name), 1,
-      [&](std::span<const std::span<Real>> channels, std::span<std::vector<index_type>> replaced) {
-        for (std::size_t c = 0; c < channels.size(); ++c) {
-          auto r = despike(std::span<const Real>(channels[c]));
-          std::copy(r.filtered.begin(), r.filtered.end(), channels[c].begin());
+      [&](std::span<const std::span<const Real>> inputs, std::span<const std::span<Real>> outputs,
+          std::span<std::vector<index_type>> replaced) {
+        for (std::size_t c = 0; c < inputs.size(); ++c) {
+          auto r = despike(inputs[c]);
+          std::copy(r.filtered.begin(), r.filtered.end(), outputs[c].begin());
           replaced[c] = std::move(replaced_of(r));
         }
       },
@@ -275,13 +292,14 @@ filter_result<Real> smooth(const clip<Real>& in, const typename smoothing_spline
   const double rate = in.rate();
   return filter_valid_runs(
       in, "smoothing spline", minimum,
-      [&](std::span<const std::span<Real>> channels, std::span<std::vector<index_type>>) {
-        if (channels.empty()) return;
-        std::vector<Real> t(channels[0].size());
+      [&](std::span<const std::span<const Real>> inputs, std::span<const std::span<Real>> outputs,
+          std::span<std::vector<index_type>>) {
+        if (inputs.empty()) return;
+        std::vector<Real> t(inputs[0].size());
         for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<Real>(double(i) / rate);
-        for (const auto& channel : channels) {
-          const auto fitted = filter::smooth<Real>(t, std::vector<Real>(channel.begin(), channel.end()), spline_options);
-          std::copy(fitted.begin(), fitted.end(), channel.begin());
+        for (std::size_t c = 0; c < inputs.size(); ++c) {
+          const auto fitted = filter::smooth<Real>(t, std::vector<Real>(inputs[c].begin(), inputs[c].end()), spline_options);
+          std::copy(fitted.begin(), fitted.end(), outputs[c].begin());
         }
       },
       options);

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <span>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -208,6 +209,98 @@ void lanes_block_vector(const sos<Real>& filter, Real* z0_out, Real* z1_out, Rea
 }
 #endif
 
+/// Moves samples [i0, i0 + count) of `lanes` channels into interleaved rows
+/// (rows[t·lanes + l] = src[l][i0 + t]) — `gather` — or back out of them into the first
+/// `used` channels — `scatter`. Blocks of W × W samples (W = one 64-byte vector) are
+/// transposed in registers; the rest goes sample by sample.
+template <class Real>
+void gather_rows(const Real* const* src, std::size_t lanes, std::size_t i0, std::size_t count, Real* rows);
+template <class Real>
+void scatter_rows(const Real* rows, std::size_t lanes, std::size_t used, std::size_t i0, std::size_t count,
+                  Real* const* dst);
+
+template <class Real>
+void gather_rows_scalar(const Real* const* src, std::size_t lanes, std::size_t l0, std::size_t l1, std::size_t i0,
+                        std::size_t t0, std::size_t t1, Real* rows) {
+  for (std::size_t l = l0; l < l1; ++l)
+    for (std::size_t t = t0; t < t1; ++t) rows[t * lanes + l] = src[l][i0 + t];
+}
+
+template <class Real>
+void scatter_rows_scalar(const Real* rows, std::size_t lanes, std::size_t l0, std::size_t l1, std::size_t i0,
+                         std::size_t t0, std::size_t t1, Real* const* dst) {
+  for (std::size_t l = l0; l < l1; ++l)
+    for (std::size_t t = t0; t < t1; ++t) dst[l][i0 + t] = rows[t * lanes + l];
+}
+
+#if defined(__GNUC__)
+/// In-register transpose of W vectors of W elements: log2(W) rounds of block swaps, each a
+/// two-input shuffle with constant indices.
+template <class Real>
+struct transpose {
+  using Vec [[gnu::vector_size(64)]] = Real;
+  static constexpr std::size_t W = 64 / sizeof(Real);
+  // Vectors by reference: by value a 64-byte vector would change the ABI without AVX-512.
+  template <std::size_t H, std::size_t... K>
+  static void swap_blocks(Vec& a, Vec& b, std::index_sequence<K...>) { // the off-diagonal H-blocks
+    const Vec low = __builtin_shufflevector(a, b, ((K & H) ? W + K - H : K)...);
+    b = __builtin_shufflevector(a, b, ((K & H) ? W + K : K + H)...);
+    a = low;
+  }
+  template <std::size_t H>
+  static void round(Vec* r) {
+    for (std::size_t i = 0; i < W; ++i)
+      if ((i & H) == 0) swap_blocks<H>(r[i], r[i + H], std::make_index_sequence<W>{});
+    if constexpr (H > 1) round<H / 2>(r);
+  }
+  static void apply(Vec* r) { round<W / 2>(r); }
+};
+#endif
+
+template <class Real>
+void gather_rows(const Real* const* src, std::size_t lanes, std::size_t i0, std::size_t count, Real* rows) {
+  std::size_t blocked = 0;
+#if defined(__GNUC__)
+  using vec = typename transpose<Real>::Vec;
+  constexpr std::size_t W = transpose<Real>::W;
+  blocked = count / W * W;
+  for (std::size_t l0 = 0; l0 + W <= lanes; l0 += W)
+    for (std::size_t t0 = 0; t0 < blocked; t0 += W) {
+      vec r[W];
+      for (std::size_t q = 0; q < W; ++q) std::memcpy(&r[q], src[l0 + q] + i0 + t0, sizeof(vec));
+      transpose<Real>::apply(r);
+      for (std::size_t q = 0; q < W; ++q) std::memcpy(rows + (t0 + q) * lanes + l0, &r[q], sizeof(vec));
+    }
+  gather_rows_scalar(src, lanes, lanes / W * W, lanes, i0, 0, blocked, rows);
+#endif
+  gather_rows_scalar(src, lanes, 0, lanes, i0, blocked, count, rows);
+}
+
+template <class Real>
+void scatter_rows(const Real* rows, std::size_t lanes, std::size_t used, std::size_t i0, std::size_t count,
+                  Real* const* dst) {
+  std::size_t blocked = 0;
+#if defined(__GNUC__)
+  using vec = typename transpose<Real>::Vec;
+  constexpr std::size_t W = transpose<Real>::W;
+  blocked = count / W * W;
+  for (std::size_t l0 = 0; l0 < used; l0 += W) {
+    if (l0 + W > lanes) { // a partial vector of lanes
+      scatter_rows_scalar(rows, lanes, l0, used, i0, 0, blocked, dst);
+      break;
+    }
+    const std::size_t write = std::min(W, used - l0);
+    for (std::size_t t0 = 0; t0 < blocked; t0 += W) {
+      vec r[W];
+      for (std::size_t q = 0; q < W; ++q) std::memcpy(&r[q], rows + (t0 + q) * lanes + l0, sizeof(vec));
+      transpose<Real>::apply(r);
+      for (std::size_t q = 0; q < write; ++q) std::memcpy(dst[l0 + q] + i0 + t0, &r[q], sizeof(vec));
+    }
+  }
+#endif
+  scatter_rows_scalar(rows, lanes, 0, used, i0, blocked, count, dst);
+}
+
 /// Channels per group for a cascade of `sections`: more vectors in flight hide the latency of
 /// the recursion, fewer keep a long cascade's state in registers.
 template <class Real>
@@ -300,24 +393,31 @@ template <std::floating_point Real>
   return filtfilt(filter, std::span<const Real>(x), policy);
 }
 
-/// Zero-phase filtering of several channels of equal length, each in place: every channel
-/// gets exactly (bit for bit) what `filtfilt_in_place` gives it alone. Channels are processed in
-/// groups of `lanes` interleaved in one buffer, so the per-sample loop runs across channels
-/// and vectorises (the one-channel loop is bound by the latency of the recursion).
+/// Zero-phase filtering of several channels of equal length: `outputs[c]` receives what
+/// `filtfilt(filter, inputs[c], policy)` gives, bit for bit. Channels are processed in groups
+/// of `lanes` interleaved in one buffer, so the per-sample loop runs across channels and
+/// vectorises (the one-channel loop is bound by the latency of the recursion). Each input is
+/// read once and each output written once; an output may be its own input (in place), but
+/// must not overlap another channel.
 ///
-/// Throws `gapless::invalid_argument` when the channels differ in length or are shorter than
-/// `minimum_length(filter, policy)`. O(channels · n · sections) time; allocates one buffer of
-/// lanes · (n + 2·pad) samples.
+/// Throws `gapless::invalid_argument` when the channels differ in length, when there are not
+/// as many outputs as inputs, or when they are shorter than `minimum_length(filter, policy)`.
+/// O(channels · n · sections) time; allocates one buffer of lanes · (n + 2·pad) samples.
 template <std::floating_point Real>
-void filtfilt_many(const sos<Real>& filter, std::span<const std::span<Real>> channels,
-                   const padding_policy& policy = padding::matlab{}) {
-  if (channels.empty()) return;
+void filtfilt_many(const sos<Real>& filter, std::span<const std::span<const Real>> inputs,
+                   std::span<const std::span<Real>> outputs, const padding_policy& policy = padding::matlab{}) {
+  gapless::detail::expects(inputs.size() == outputs.size(), [&] {
+    return "filtfilt_many: " + std::to_string(inputs.size()) + " inputs but " + std::to_string(outputs.size()) +
+           " outputs; there must be one output per input";
+  });
+  if (inputs.empty()) return;
   const std::size_t lanes = detail::lanes_for<Real>(filter.size());
-  const std::size_t n = channels[0].size();
-  for (std::size_t c = 1; c < channels.size(); ++c)
-    gapless::detail::expects(channels[c].size() == n, [&] {
-      return "filtfilt_many: channel " + std::to_string(c) + " has " + std::to_string(channels[c].size()) +
-             " samples but channel 0 has " + std::to_string(n) + "; all channels must have the same length";
+  const std::size_t n = inputs[0].size();
+  for (std::size_t c = 0; c < inputs.size(); ++c)
+    gapless::detail::expects(inputs[c].size() == n && outputs[c].size() == n, [&] {
+      return "filtfilt_many: channel " + std::to_string(c) + " has " + std::to_string(inputs[c].size()) +
+             " input and " + std::to_string(outputs[c].size()) + " output samples but channel 0 has " +
+             std::to_string(n) + "; all channels must have the same length";
     });
   const auto pad = detail::resolve(filter, policy);
   detail::expects_length(n, pad);
@@ -336,18 +436,16 @@ void filtfilt_many(const sos<Real>& filter, std::span<const std::span<Real>> cha
         state.z1[s * lanes + l] = zi[s][1] * row[l];
       }
   };
-  for (std::size_t first = 0; first < channels.size(); first += lanes) {
-    const std::size_t used = std::min(lanes, channels.size() - first);
+  for (std::size_t first = 0; first < inputs.size(); first += lanes) {
+    const std::size_t used = std::min(lanes, inputs.size() - first);
     // Unused lanes repeat the group's first channel, so they compute finite values and are dropped.
-    std::array<Real*, max_lanes> source{};
-    for (std::size_t l = 0; l < lanes; ++l) source[l] = channels[first + (l < used ? l : 0)].data();
+    std::array<const Real*, max_lanes> source{};
+    for (std::size_t l = 0; l < lanes; ++l) source[l] = inputs[first + (l < used ? l : 0)].data();
     for (std::size_t l = 0; l < lanes; ++l) detail::extend_ends(source[l], n, pad, buffer.data() + l, lanes);
+    std::array<Real*, max_lanes> target{};
+    for (std::size_t l = 0; l < used; ++l) target[l] = outputs[first + l].data();
     const auto gather = [&](std::size_t i0, std::size_t count) { // signal samples [i0, i0 + count)
-      Real* rows = buffer.data() + (p + i0) * lanes;
-      for (std::size_t l = 0; l < lanes; ++l) {
-        const Real* in = source[l] + i0;
-        for (std::size_t t = 0; t < count; ++t) rows[t * lanes + l] = in[t];
-      }
+      detail::gather_rows(source.data(), lanes, i0, count, buffer.data() + (p + i0) * lanes);
     };
     // Forward: each tile is moved into the buffer and filtered while it is in L1.
     gather(0, std::min(tile, n));
@@ -367,13 +465,18 @@ void filtfilt_many(const sos<Real>& filter, std::span<const std::span<Real>> cha
       const std::size_t count = std::min(tile, end), i0 = end - count;
       Real* rows = buffer.data() + (p + i0) * lanes;
       detail::lanes_block<true>(filter, state.z0.data(), state.z1.data(), rows, count);
-      for (std::size_t l = 0; l < used; ++l) {
-        Real* out = source[l] + i0;
-        for (std::size_t t = 0; t < count; ++t) out[t] = rows[t * lanes + l];
-      }
+      detail::scatter_rows(static_cast<const Real*>(rows), lanes, used, i0, count, target.data());
       end = i0;
     }
   }
+}
+
+/// `filtfilt_many` in place: every channel replaced by its zero-phase filtered self.
+template <std::floating_point Real>
+void filtfilt_many(const sos<Real>& filter, std::span<const std::span<Real>> channels,
+                   const padding_policy& policy = padding::matlab{}) {
+  std::vector<std::span<const Real>> inputs(channels.begin(), channels.end());
+  filtfilt_many(filter, std::span<const std::span<const Real>>(inputs), channels, policy);
 }
 
 } // namespace gapless::filter
