@@ -40,6 +40,9 @@ add_test(NAME package_consumer
     --build-options -Dgapless_DIR=${PROJECT_BINARY_DIR} -DCMAKE_BUILD_TYPE=Release
     --test-command package_consumer)
 
+# Headers include only the rooms the architecture allows.
+add_test(NAME rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rooms_test.sh ${PROJECT_SOURCE_DIR}/include)
+
 # The README's example is real code.
 if(TARGET gapless-quickstart)
   add_test(NAME docs_readme_example

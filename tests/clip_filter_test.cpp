@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <gapless/fill/bridge.hpp>
+#include <gapless/interp/pchip.hpp>
 #include <gapless/filter.hpp>
 
 #include <cmath>
@@ -13,6 +15,7 @@ using Index = gapless::index_type;
 using gapless::axis;
 using gapless::clip;
 namespace filter = gapless::filter;
+namespace fill = gapless::fill;
 
 namespace {
 
@@ -102,14 +105,13 @@ TEST_CASE_TEMPLATE("clip filtfilt: two threads give the same bits as one", Real,
   CHECK(one.report.filtered_runs == two.report.filtered_runs);
 }
 
-TEST_CASE_TEMPLATE("clip filtfilt, bridge mode: filtered across gaps, gaps put back", Real, float, double) {
+TEST_CASE_TEMPLATE("fill::bridged filtfilt: filtered across gaps, gaps put back", Real, float, double) {
   auto raw = noisy_clip<Real>();
   cut(raw, 0, 300, 305);
   cut(raw, 0, 500, 590); // longer than the bridge limit: a real gap that stays one
   const auto lowpass = filter::butterworth_lowpass<Real>(4, 6.0, 100.0);
   const auto per_run = filter::filtfilt(raw, lowpass);
-  const auto bridged = filter::filtfilt(raw, lowpass, filter::padding::matlab{},
-                                        {.gaps = filter::gap_handling::bridge, .bridge_max_gap_frames = 20});
+  const auto bridged = fill::bridged(raw, [&](const clip<Real>& c) { return filter::filtfilt(c, lowpass); }, 20);
   CHECK(same_gaps(raw, bridged.filtered));
   CHECK(bridged.report.bridged_gaps == 1);
   CHECK(per_run.report.filtered_runs == 2 + 4); // marker 0: [0, 300) and [305, 500); [590, 600) is too short
@@ -117,6 +119,13 @@ TEST_CASE_TEMPLATE("clip filtfilt, bridge mode: filtered across gaps, gaps put b
   // Next to the bridged gap the two differ (the filter saw across it); far away they agree.
   CHECK(bridged.filtered.position(298, 0) != per_run.filtered.position(298, 0));
   CHECK((bridged.filtered.position(100, 0) - per_run.filtered.position(100, 0)).norm() < Real(1e-3));
+  // Any method can bridge; a longer limit bridges the long gap too, and still puts it back.
+  const auto wide = fill::bridged(raw, fill::channelwise<gapless::interp::pchip<Real>>{}, {.max_gap_frames = 100},
+                                  [&](const clip<Real>& c) { return filter::filtfilt(c, lowpass); });
+  CHECK(same_gaps(raw, wide.filtered));
+  CHECK(wide.report.bridged_gaps == 2);
+  CHECK(wide.report.filtered_runs == 5); // one run per marker
+  CHECK(wide.report.skipped.empty());
 }
 
 TEST_CASE_TEMPLATE("clip hampel: a spike is replaced and reported, nothing else", Real, float, double) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <gapless/fill/bridge.hpp>
 #include <gapless/filter.hpp>
 
 #include "cli.hpp"
@@ -92,8 +93,12 @@ void run_filter(const filter_options& o) {
     throw usage_error("nothing to do: give --despike, --hampel, --lowpass, --auto-cutoff or --smooth");
   auto rec = load(o.in);
   clip<double>& c = rec.points;
-  const filter::clip_filter_options clip_options{
-      .gaps = o.bridge ? filter::gap_handling::bridge : filter::gap_handling::per_run, .threads = o.threads};
+  const filter::clip_filter_options clip_options{.threads = o.threads};
+  // Every stage sees either each valid run on its own or, with --bridge, the gaps of up to
+  // 60 frames filled by a spline (and put back after).
+  const auto stage = [&](const clip<double>& in, auto&& clip_filter) {
+    return o.bridge ? fill::bridged(in, clip_filter) : clip_filter(in);
+  };
   std::vector<marker_line> lines(static_cast<std::size_t>(c.markers()));
   const auto count_skipped = [&](const filter::filter_report& report) {
     for (const auto& s : report.skipped) ++lines[static_cast<std::size_t>(s.marker_index)].skipped;
@@ -104,12 +109,16 @@ void run_filter(const filter_options& o) {
     std::cout << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
     c = std::move(result.filtered);
   };
-  if (o.despike) count_spikes(filter::remove_spikes(c, {}, clip_options));
-  if (!o.hampel.empty()) count_spikes(filter::hampel(c, parse_hampel(o.hampel), clip_options));
+  if (o.despike)
+    count_spikes(stage(c, [&](const clip<double>& in) { return filter::remove_spikes(in, {}, clip_options); }));
+  if (!o.hampel.empty()) {
+    const auto settings = parse_hampel(o.hampel);
+    count_spikes(stage(c, [&](const clip<double>& in) { return filter::hampel(in, settings, clip_options); }));
+  }
   const auto padding = padding_of(o.padding);
   if (o.lowpass) {
     const auto lowpass = filter::butterworth_lowpass<double>(o.order, *o.lowpass, c.rate());
-    auto [out, report] = filter::filtfilt(c, lowpass, padding, clip_options);
+    auto [out, report] = stage(c, [&](const clip<double>& in) { return filter::filtfilt(in, lowpass, padding, clip_options); });
     for (auto& l : lines) {
       std::ostringstream s;
       s << *o.lowpass << " Hz";
@@ -133,9 +142,10 @@ void run_filter(const filter_options& o) {
       }
       const auto analysis = filter::residual_analysis<double>(channels, c.rate(), lowpass_at);
       const std::vector<std::string> name{c.marker_name(m)};
-      auto [out, report] = filter::filtfilt(c.select_markers(name),
-                                            filter::butterworth_lowpass<double>(o.order, analysis.cutoff_hz, c.rate()),
-                                            padding, clip_options);
+      const auto lowpass = filter::butterworth_lowpass<double>(o.order, analysis.cutoff_hz, c.rate());
+      auto [out, report] = stage(c.select_markers(name), [&](const clip<double>& in) {
+        return filter::filtfilt(in, lowpass, padding, clip_options);
+      });
       c.marker(m) = out.marker(0);
       std::ostringstream s;
       s << std::fixed << std::setprecision(1) << analysis.cutoff_hz << " Hz";
@@ -157,7 +167,7 @@ void run_filter(const filter_options& o) {
         throw usage_error("--smooth takes gcv, mse or an error variance in mm^2, got \"" + o.smooth + "\"");
       spline.smoothing = filter::given_variance{.variance = variance};
     }
-    auto [out, report] = filter::smooth(c, spline, clip_options);
+    auto [out, report] = stage(c, [&](const clip<double>& in) { return filter::smooth(in, spline, clip_options); });
     for (auto& l : lines) l.cutoff = "spline (" + o.smooth + ")";
     count_skipped(report);
     c = std::move(out);

@@ -2,16 +2,14 @@
 #pragma once
 /// \file
 /// Filters applied to whole clips without spreading gaps: every valid run of every marker is
-/// filtered on its own (or, in bridge mode, gaps are filled first and put back after), runs
-/// too short for the filter are left as they are and reported, and the work is shared among
-/// threads by marker.
+/// filtered on its own, runs too short for the filter are left as they are and reported, and
+/// the work is shared among threads by marker. (To filter across gaps, `fill::bridged` fills
+/// them first and puts them back after.)
 
 #include <algorithm>
-#include <cmath>
 #include <concepts>
 #include <exception>
 #include <map>
-#include <optional>
 #include <span>
 #include <string>
 #include <thread>
@@ -21,31 +19,16 @@
 #include "gapless/core/clip.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/core/gaps.hpp"
-#include "gapless/fill/channelwise.hpp"
 #include "gapless/filter/filtfilt.hpp"
 #include "gapless/filter/hampel.hpp"
 #include "gapless/filter/smoothing_spline.hpp"
 #include "gapless/filter/spikes.hpp"
 #include "gapless/filter/sos.hpp"
-#include "gapless/interp/cubic_spline.hpp"
 
 namespace gapless::filter {
 
-/// How a clip filter treats the gaps of a marker.
-enum class gap_handling {
-  /// Filter each valid run on its own, with its own padding (the default: nothing crosses a
-  /// gap, nothing is invented).
-  per_run,
-  /// Fill interior gaps of up to `bridge_max_gap_frames` with a not-a-knot spline, filter the
-  /// longer runs this makes, then put the gaps back (NaN): the filter sees continuous data,
-  /// the output still has exactly the input's gaps.
-  bridge
-};
-
 /// Options shared by the clip filters.
 struct clip_filter_options {
-  gap_handling gaps = gap_handling::per_run;
-  index_type bridge_max_gap_frames = 60;
   /// Threads to share the markers among (1 = the calling thread only).
   unsigned threads = 1;
 };
@@ -70,7 +53,7 @@ struct replaced_sample {
 struct filter_report {
   std::string filter;
   index_type filtered_runs = 0;
-  index_type bridged_gaps = 0;
+  index_type bridged_gaps = 0; ///< gaps `fill::bridged` filled for the filter (0 otherwise)
   std::vector<skipped_run> skipped;
   std::vector<replaced_sample> replaced;
 };
@@ -126,16 +109,6 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
                              {std::move(name), 0, 0, {}, {}}};
   clip<Real>& out = result.filtered;
 
-  // In bridge mode the filters read a filled copy; the gaps are put back from `in`.
-  std::optional<clip<Real>> bridged;
-  if (options.gaps == gap_handling::bridge) {
-    auto filled = fill::fill_gaps(in, fill::channelwise<interp::cubic_spline<Real>>{},
-                                  {.max_gap_frames = options.bridge_max_gap_frames});
-    bridged = std::move(filled.filled);
-    result.report.bridged_gaps = filled.report.filled_gaps();
-  }
-  const clip<Real>& source = bridged ? *bridged : in;
-
   const auto thread_count = static_cast<index_type>(std::min<index_type>(options.threads, std::max<index_type>(in.markers(), 1)));
   std::vector<detail::marker_runs> runs(static_cast<std::size_t>(in.markers()));
   std::vector<std::vector<replaced_sample>> replaced(static_cast<std::size_t>(thread_count));
@@ -147,10 +120,10 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
       const index_type first = in.markers() * part / thread_count, last = in.markers() * (part + 1) / thread_count;
       for (index_type m = first; m < last; ++m) {
         auto& r = runs[static_cast<std::size_t>(m)];
-        r = detail::valid_runs(find_gaps(source, m), in.frames(), minimum_length);
+        r = detail::valid_runs(find_gaps(in, m), in.frames(), minimum_length);
         index_type row = 0; // copy what no filter writes: the rows between kept runs
         const auto copy_until = [&](index_type end) {
-          if (end > row) out.data().block(row, 3 * m, end - row, 3) = source.data().block(row, 3 * m, end - row, 3);
+          if (end > row) out.data().block(row, 3 * m, end - row, 3) = in.data().block(row, 3 * m, end - row, 3);
         };
         for (const auto& [b, e] : r.kept) {
           copy_until(b);
@@ -177,7 +150,7 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
         outputs.clear();
         const auto offset = static_cast<std::size_t>(rows.first), length = static_cast<std::size_t>(rows.second - rows.first);
         for (const lane& l : lanes) {
-          inputs.push_back(source.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
+          inputs.push_back(in.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
           outputs.push_back(out.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
         }
         changed.assign(lanes.size(), {});
@@ -202,10 +175,7 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
 
-  // Gaps back where they were (bridge mode), reports in marker order.
-  if (bridged)
-    for (index_type i = 0; i < in.data().size(); ++i)
-      if (std::isnan(in.data().data()[i])) out.data().data()[i] = in.data().data()[i];
+  // Reports in marker order.
   for (index_type m = 0; m < in.markers(); ++m)
     for (const auto& [b, e] : runs[static_cast<std::size_t>(m)].short_runs)
       result.report.skipped.push_back({in.marker_name(m), m, b, e,
