@@ -20,6 +20,12 @@ elseif(GAPLESS_BUILD_EXAMPLES)
   message(STATUS "gapless: the CLI needs CLI11 and nlohmann_json (Debian libcli11-dev nlohmann-json3-dev)")
 endif()
 
+# Gap-filling accuracy on the real recordings (docs/howto/fill.md).
+if(TARGET gapless_c3d)
+  add_executable(gapless-fill-accuracy fill_accuracy/fill_accuracy.cpp)
+  target_link_libraries(gapless-fill-accuracy PRIVATE gapless_c3d)
+endif()
+
 # The README's library example, compiled so the README cannot rot.
 add_executable(gapless-quickstart quickstart/quickstart.cpp)
 target_link_libraries(gapless-quickstart PRIVATE gapless::gapless)

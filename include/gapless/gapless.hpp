@@ -6,5 +6,6 @@
 
 #include "gapless/core.hpp"
 #include "gapless/interp.hpp"
+#include "gapless/geometry.hpp"
 #include "gapless/fill.hpp"
 #include "gapless/filter.hpp"

@@ -39,6 +39,9 @@ struct fill_options {
   /// A marker with fewer valid frames than this (or than the method's minimum) is left as it
   /// is and reported.
   index_type min_valid_samples = 2;
+  /// Fill only the markers named here (empty: every marker); the others are copied as they
+  /// are and their gaps not reported.
+  std::vector<std::string> markers{};
 };
 
 /// The channel-wise method: interpolant `F` (e.g. `interp::pchip<double>`) built over each
@@ -67,6 +70,20 @@ inline fill_options checked(const fill_options& o) {
     return "fill_options: min_valid_samples = " + std::to_string(o.min_valid_samples) + " is negative";
   });
   return o;
+}
+
+/// Which markers of `c` the options ask to fill; throws naming an unknown marker.
+template <class Real>
+std::vector<bool> selected_markers(const clip<Real>& c, const fill_options& o) {
+  std::vector<bool> selected(static_cast<std::size_t>(c.markers()), o.markers.empty());
+  for (const auto& name : o.markers) {
+    const auto m = c.find_marker(name);
+    gapless::detail::expects(m.has_value(), [&] {
+      return "fill_options: marker \"" + name + "\" to fill is not a marker of the clip";
+    });
+    selected[static_cast<std::size_t>(*m)] = true;
+  }
+  return selected;
 }
 
 /// Decides, for one gap of a marker that has enough valid frames, whether a method fills it.
@@ -230,7 +247,9 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const channelwise<F>& method,
   clip<Real>& out = result.filled;
 
   std::vector<Real> values;
+  const auto selected = detail::selected_markers(raw, o);
   for (index_type m = 0; m < raw.markers(); ++m) {
+    if (!selected[static_cast<std::size_t>(m)]) continue;
     const auto gaps = find_gaps(raw, m);
     if (gaps.empty()) continue;
     const auto plan = detail::plan_gaps(gaps, raw.frames(), static_cast<index_type>(F::minimum_points), o);

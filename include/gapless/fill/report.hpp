@@ -40,6 +40,8 @@ struct gap_record {
   index_type marker_index = 0;
   gapless::gap gap;
   gap_outcome outcome = gap_outcome::filled;
+  /// What the method used, when it chose something (e.g. "donor RFIN"); may be empty.
+  std::string note{};
 };
 
 /// Every gap the filler met, in marker order then frame order.

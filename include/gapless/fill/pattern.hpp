@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Pattern fill (Vicon Nexus): a gap follows a donor marker's movement,
+/// F(t) = lin_F(t) + (D(t) − lin_D(t)).
+
+#include <concepts>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/fill/channelwise.hpp"
+#include "gapless/fill/detail/across_markers.hpp"
+#include "gapless/fill/report.hpp"
+
+namespace gapless::fill {
+
+/// Pattern fill with an explicit `donor`, or (empty) the automatic donor for every gap: among
+/// the markers valid over the gap and its two boundary rows, the one whose offset from the
+/// missing marker stays the most constant over the rows around the gap (least mean squared
+/// deviation of F − D from its mean, on each side separately, over up to
+/// `detail::context_rows(gap)` rows per side where both are valid).
+struct pattern {
+  std::string donor;
+  static constexpr const char* name = "pattern";
+};
+
+namespace detail {
+
+/// How far F − D strays from constant near gap g (mm²), or +inf when too few rows are shared.
+template <class Real>
+double offset_variation(const clip<Real>& c, index_type f, index_type d, const gap& g) {
+  const index_type context = context_rows(g);
+  double total = 0;
+  index_type counted = 0;
+  for (const bool before : {true, false}) {
+    std::vector<typename clip<Real>::point> offsets;
+    for (index_type r = before ? g.begin - 1 : g.end, taken = 0; r >= 0 && r < c.frames() && taken < context;
+         r += before ? -1 : 1) {
+      if (c.is_gap(r, f) || c.is_gap(r, d)) continue;
+      offsets.push_back(c.position(r, f) - c.position(r, d));
+      ++taken;
+    }
+    if (offsets.size() < 2) continue;
+    typename clip<Real>::point mean = clip<Real>::point::Zero();
+    for (const auto& o : offsets) mean += o;
+    mean /= Real(offsets.size());
+    for (const auto& o : offsets) total += double((o - mean).squaredNorm());
+    counted += static_cast<index_type>(offsets.size());
+  }
+  return counted < 3 ? std::numeric_limits<double>::infinity() : total / double(counted);
+}
+
+} // namespace detail
+
+/// Fills every gap of `raw` by pattern fill: over the gap's rows the marker gets the donor's
+/// positions plus an offset that goes linearly from its offset at the row before the gap to
+/// its offset at the row after (Nexus's lin_F + D − lin_D). A gap whose donor is missing
+/// anywhere over the gap or at its boundary rows is declined (stays NaN, reported
+/// `method_declined`), as is a gap with no candidate donor. Edge gaps (under `hold` or
+/// `extrapolate`) keep the one offset they have.
+///
+/// Throws `gapless::invalid_argument` when the explicit donor is not a marker of `raw`.
+template <std::floating_point Real>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const pattern& method, const fill_options& options = {}) {
+  std::optional<index_type> explicit_donor;
+  if (!method.donor.empty()) explicit_donor = detail::marker_indices(raw, {method.donor}, "pattern fill").front();
+  return detail::fill_across_markers(
+      raw, explicit_donor ? std::string("pattern (donor ") + method.donor + ")" : std::string("pattern (automatic donor)"),
+      options, 1, [&](index_type m, const gap& g, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
+        std::optional<index_type> donor = explicit_donor;
+        if (!donor) {
+          double best = std::numeric_limits<double>::infinity();
+          for (index_type d = 0; d < raw.markers(); ++d) {
+            if (d == m || !detail::valid_over(raw, d, rows.lo, rows.hi)) continue;
+            const double score = detail::offset_variation(raw, m, d, g);
+            if (score < best) best = score, donor = d;
+          }
+        }
+        if (!donor || *donor == m || !detail::valid_over(raw, *donor, rows.lo, rows.hi)) return std::nullopt;
+        detail::prediction<Real> p{{}, "donor " + raw.marker_name(*donor)};
+        p.positions.reserve(static_cast<std::size_t>(rows.size()));
+        for (index_type r = rows.lo; r <= rows.hi; ++r) p.positions.push_back(raw.position(r, *donor));
+        return p;
+      });
+}
+
+} // namespace gapless::fill

@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// PCA gap filling after Gløersen & Federolf (2016), "Predicting missing marker trajectories
+/// in human motion data using marker intercorrelations", PLoS ONE 11(3): e0152616 — their
+/// reconstruction strategy R2 (one marker at a time), with distance weights.
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/fill/channelwise.hpp"
+#include "gapless/fill/detail/across_markers.hpp"
+#include "gapless/fill/report.hpp"
+
+namespace gapless::fill {
+
+/// The PCA method and the paper's parameters (defaults as published).
+struct pca {
+  /// σ of the distance weights exp(−d²/(2σ²)), d the mean distance to the missing marker (mm).
+  double weight_scale_mm = 200;
+  /// Weight of the missing marker's own coordinates.
+  double missing_marker_weight = 0.02;
+  /// Other markers with gaps farther than this × the mean distance to the missing marker are
+  /// left out (R2's distal threshold).
+  double distal_threshold = 0.5;
+  /// Principal components kept: the fewest whose singular values sum to this fraction.
+  double min_cumulative_sv = 0.99;
+  /// Remove the reconstruction's mismatch at both ends of a gap, blended linearly across it,
+  /// so that the filled trajectory meets the valid samples (not in the paper, whose fill jumps
+  /// at the gap ends by the reconstruction error there).
+  bool blend_ends = true;
+  /// Complete frames the principal components need at least.
+  index_type min_complete_frames = 10;
+  static constexpr const char* name = "pca";
+};
+
+namespace detail {
+
+/// Everything R2 needs of a clip: the data less the mean trajectory of the complete markers,
+/// in double, and the mean distance between every pair of markers.
+struct pca_frame {
+  Eigen::MatrixXd centred;   ///< frames × 3M
+  Eigen::MatrixXd mean_path; ///< frames × 3 (zero when no marker is complete)
+  Eigen::MatrixXd distance;  ///< M × M mean distances (NaN when never valid together)
+  std::vector<std::vector<bool>> missing; ///< [marker][row]
+};
+
+template <class Real>
+pca_frame make_pca_frame(const clip<Real>& raw) {
+  const index_type n = raw.frames(), markers = raw.markers();
+  pca_frame f;
+  f.centred = raw.data().template cast<double>();
+  f.mean_path = Eigen::MatrixXd::Zero(n, 3);
+  f.missing.assign(static_cast<std::size_t>(markers), std::vector<bool>(static_cast<std::size_t>(n), false));
+  index_type complete = 0;
+  for (index_type m = 0; m < markers; ++m) {
+    bool whole = true;
+    for (index_type r = 0; r < n; ++r)
+      if (raw.is_gap(r, m)) f.missing[static_cast<std::size_t>(m)][static_cast<std::size_t>(r)] = true, whole = false;
+    if (whole) {
+      f.mean_path += f.centred.middleCols(3 * m, 3);
+      ++complete;
+    }
+  }
+  if (complete > 0) f.mean_path /= double(complete);
+  for (index_type m = 0; m < markers; ++m) f.centred.middleCols(3 * m, 3) -= f.mean_path;
+  // Mean distances over at most ~500 evenly spaced rows (as the authors' code samples them).
+  const index_type step = std::max<index_type>(1, n / 500);
+  f.distance = Eigen::MatrixXd::Constant(markers, markers, std::nan(""));
+  for (index_type a = 0; a < markers; ++a)
+    for (index_type b = a; b < markers; ++b) {
+      double sum = 0;
+      index_type count = 0;
+      for (index_type r = 0; r < n; r += step)
+        if (!f.missing[std::size_t(a)][std::size_t(r)] && !f.missing[std::size_t(b)][std::size_t(r)]) {
+          sum += (f.centred.block(r, 3 * a, 1, 3) - f.centred.block(r, 3 * b, 1, 3)).norm();
+          ++count;
+        }
+      f.distance(a, b) = f.distance(b, a) = count > 0 ? sum / double(count) : std::nan("");
+    }
+  return f;
+}
+
+/// R2 for marker `i`: its positions (mean path added back) at `rows`, or nullopt when the
+/// components cannot be formed (fewer than two other markers usable, or too few complete
+/// frames).
+inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_type i, const std::vector<index_type>& rows,
+                                                      const pca& o) {
+  const index_type n = f.centred.rows(), markers = f.centred.cols() / 3;
+  const auto& miss_i = f.missing[std::size_t(i)];
+  // The mean distance from i to the others decides which gapped markers are too far.
+  double mean_distance = 0;
+  index_type known = 0;
+  for (index_type j = 0; j < markers; ++j)
+    if (std::isfinite(f.distance(i, j))) mean_distance += f.distance(i, j), ++known;
+  mean_distance = known > 0 ? mean_distance / double(known) : 0;
+  std::vector<index_type> kept; // markers used, i first
+  kept.push_back(i);
+  for (index_type j = 0; j < markers; ++j) {
+    if (j == i || !std::isfinite(f.distance(i, j))) continue;
+    const auto& miss_j = f.missing[std::size_t(j)];
+    const bool gapped = std::find(miss_j.begin(), miss_j.end(), true) != miss_j.end();
+    if (gapped) {
+      if (f.distance(i, j) > o.distal_threshold * mean_distance) continue;
+      bool overlaps = false;
+      for (index_type r = 0; r < n && !overlaps; ++r) overlaps = miss_i[std::size_t(r)] && miss_j[std::size_t(r)];
+      if (overlaps) continue;
+    }
+    kept.push_back(j);
+  }
+  if (kept.size() < 3) return std::nullopt; // fewer than two other markers to learn from
+  const auto cols = static_cast<index_type>(3 * kept.size());
+  std::vector<index_type> complete;
+  for (index_type r = 0; r < n; ++r) {
+    bool ok = true;
+    for (const index_type j : kept) ok = ok && !f.missing[std::size_t(j)][std::size_t(r)];
+    if (ok) complete.push_back(r);
+  }
+  if (static_cast<index_type>(complete.size()) < std::max<index_type>(o.min_complete_frames, 2)) return std::nullopt;
+
+  Eigen::VectorXd weight(cols);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const double d = f.distance(i, kept[k]);
+    weight.segment(3 * index_type(k), 3).setConstant(k == 0 ? o.missing_marker_weight
+                                                             : std::exp(-d * d / (2 * o.weight_scale_mm * o.weight_scale_mm)));
+  }
+  const auto nc = static_cast<index_type>(complete.size());
+  Eigen::MatrixXd data(nc, cols);
+  for (index_type r = 0; r < nc; ++r)
+    for (std::size_t k = 0; k < kept.size(); ++k) data.block(r, 3 * index_type(k), 1, 3) = f.centred.block(complete[std::size_t(r)], 3 * kept[k], 1, 3);
+  const Eigen::RowVectorXd mean = data.colwise().mean();
+  Eigen::RowVectorXd sd = ((data.rowwise() - mean).colwise().squaredNorm() / double(nc)).cwiseSqrt();
+  for (index_type c = 0; c < cols; ++c)
+    if (sd[c] == 0) sd[c] = 1;
+  const Eigen::RowVectorXd scale = weight.transpose().cwiseQuotient(sd); // normalised · weighted
+  const Eigen::MatrixXd normal = (data.rowwise() - mean).array().rowwise() * scale.array();
+  // Principal vectors of the complete data, and of the same data with i's columns zeroed (its
+  // covariance is the complete one with i's rows and columns zeroed).
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(cols, cols);
+  cov.selfadjointView<Eigen::Lower>().rankUpdate(normal.transpose(), 1.0 / double(std::max<index_type>(nc - 1, 1)));
+  cov = cov.selfadjointView<Eigen::Lower>();
+  Eigen::MatrixXd cov_zero = cov;
+  cov_zero.topRows(3).setZero();
+  cov_zero.leftCols(3).setZero();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> full(cov), zero(cov_zero);
+  const auto components = [&](const Eigen::VectorXd& eigenvalues) { // ascending → count from the top
+    const Eigen::VectorXd sv = eigenvalues.cwiseMax(0).cwiseSqrt().reverse();
+    const double total = sv.sum();
+    double running = 0;
+    for (index_type k = 0; k < sv.size(); ++k)
+      if ((running += sv[k]) >= o.min_cumulative_sv * total) return k + 1;
+    return sv.size();
+  };
+  const index_type k = std::max(components(full.eigenvalues()), components(zero.eigenvalues()));
+  const Eigen::MatrixXd vn = full.eigenvectors().rightCols(k), vz = zero.eigenvectors().rightCols(k);
+
+  // The rows to rebuild, with i's columns zeroed (and any other missing value at its mean).
+  Eigen::MatrixXd query = Eigen::MatrixXd::Zero(static_cast<index_type>(rows.size()), cols);
+  for (std::size_t q = 0; q < rows.size(); ++q)
+    for (std::size_t kk = 1; kk < kept.size(); ++kk) {
+      if (f.missing[std::size_t(kept[kk])][std::size_t(rows[q])]) continue;
+      for (int a = 0; a < 3; ++a) {
+        const index_type c = 3 * index_type(kk) + a;
+        query(index_type(q), c) = (f.centred(rows[q], 3 * kept[kk] + a) - mean[c]) * scale[c];
+      }
+    }
+  // Scores in the zeroed basis, carried into the complete basis (x·Vz·Vzᵀ·Vn·Vnᵀ).
+  const Eigen::MatrixXd rebuilt = query * vz * (vz.transpose() * vn) * vn.transpose();
+  Eigen::MatrixXd out(static_cast<index_type>(rows.size()), 3);
+  for (std::size_t q = 0; q < rows.size(); ++q)
+    for (int a = 0; a < 3; ++a)
+      out(index_type(q), a) = mean[a] + rebuilt(index_type(q), a) / scale[a] + f.mean_path(rows[q], a);
+  return out;
+}
+
+} // namespace detail
+
+/// Fills every gap of `raw` by PCA (see `pca`): for each marker with gaps, the principal
+/// components of the normalised, distance-weighted coordinates over the complete frames, and
+/// its missing coordinates rebuilt from the other markers through them. Gaps of markers with
+/// too few complete frames, or fewer than two other markers to learn from, are declined
+/// (NaN, `method_declined`). With `blend_ends` (the
+/// default) the filled trajectory meets the valid samples at both ends of an interior gap;
+/// edge gaps keep the offset at their one boundary.
+template <std::floating_point Real>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const pca& method, const fill_options& options = {}) {
+  gapless::detail::expects(method.weight_scale_mm > 0 && method.missing_marker_weight > 0 &&
+                               method.min_cumulative_sv > 0 && method.min_cumulative_sv <= 1,
+                           [&] {
+                             return "pca fill: expected weight_scale_mm > 0, missing_marker_weight > 0 and 0 < "
+                                    "min_cumulative_sv <= 1; got " +
+                                    std::to_string(method.weight_scale_mm) + ", " +
+                                    std::to_string(method.missing_marker_weight) + ", " +
+                                    std::to_string(method.min_cumulative_sv);
+                           });
+  const detail::pca_frame frame = detail::make_pca_frame(raw);
+  // One reconstruction per marker, of all its gap rows and their boundary rows.
+  index_type cached_marker = -1;
+  std::optional<Eigen::MatrixXd> cached;
+  std::map<index_type, index_type> row_of;
+  return detail::fill_across_markers(
+      raw, "pca", options, 1, [&](index_type m, const gap&, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
+        if (m != cached_marker) {
+          cached_marker = m;
+          row_of.clear();
+          std::vector<index_type> wanted;
+          for (const gap& h : find_gaps(raw, m)) {
+            const auto s = detail::prediction_rows(h, raw.frames());
+            for (index_type r = s.lo; r <= s.hi; ++r)
+              if (row_of.emplace(r, static_cast<index_type>(wanted.size())).second) wanted.push_back(r);
+          }
+          cached = detail::pca_reconstruct(frame, m, wanted, method);
+        }
+        if (!cached) return std::nullopt;
+        detail::prediction<Real> p;
+        for (index_type r = rows.lo; r <= rows.hi; ++r) {
+          const index_type q = row_of.at(r);
+          p.positions.push_back(cached->row(q).transpose().template cast<Real>());
+        }
+        if (!method.blend_ends) // keep the paper's values: make the blend a no-op at the ends
+          for (index_type r : {rows.lo, rows.hi})
+            if (!raw.is_gap(r, m)) p.positions[static_cast<std::size_t>(r - rows.lo)] = raw.position(r, m);
+        return p;
+      });
+}
+
+} // namespace gapless::fill

@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Rigid-body fill: a missing marker moves with three or more donor markers as one rigid
+/// body; the pose of the donors is fitted per frame by least squares (Kabsch).
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/fill/channelwise.hpp"
+#include "gapless/fill/detail/across_markers.hpp"
+#include "gapless/fill/report.hpp"
+#include "gapless/geometry/rigid.hpp"
+
+namespace gapless::fill {
+
+/// Rigid-body fill from the named `donors` (three or more markers of one segment), or, when
+/// `donors` is empty, from up to `max_donors` donors chosen for every gap: the markers valid
+/// over the gap and its boundary rows whose distance to the missing marker varies least
+/// around the gap (standard deviation over up to `detail::context_rows(gap)` rows per side),
+/// skipping a candidate that would leave the first three nearly collinear; a fourth or later
+/// donor only when its variation is at most 2 × the third's + 0.5 mm.
+struct rigid_body {
+  std::vector<std::string> donors;
+  index_type max_donors = 4;
+  static constexpr const char* name = "rigid body";
+};
+
+namespace detail {
+
+/// Standard deviation (mm) of the distance between markers f and d near gap g, or +inf when
+/// they share fewer than 3 rows there.
+template <class Real>
+double distance_variation(const clip<Real>& c, index_type f, index_type d, const gap& g) {
+  const auto rows = shared_context(c, f, d, g, context_rows(g));
+  if (rows.size() < 3) return std::numeric_limits<double>::infinity();
+  double sum = 0, sum2 = 0;
+  for (const index_type r : rows) {
+    const double v = double((c.position(r, f) - c.position(r, d)).norm());
+    sum += v;
+    sum2 += v * v;
+  }
+  const double n = double(rows.size()), mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+
+/// Distance of p from the line through a and b.
+template <class Point>
+double distance_to_line(const Point& p, const Point& a, const Point& b) {
+  const Point ab = b - a;
+  const double len = double(ab.norm());
+  if (len == 0) return double((p - a).norm());
+  return double(ab.cross(p - a).norm()) / len;
+}
+
+/// The rigid-body rebuild of marker m over `rows` from `donors` (all valid over rows): the
+/// marker's coordinates in the donors' frame are taken at each boundary row it has and
+/// interpolated linearly across the gap, then carried by the donors' pose at every row.
+template <class Real>
+std::vector<typename clip<Real>::point> rigid_prediction(const clip<Real>& raw, index_type m, const gap& g,
+                                                         const span_rows& rows, const std::vector<index_type>& donors) {
+  using point = typename clip<Real>::point;
+  using cloud = Eigen::Matrix<Real, 3, Eigen::Dynamic>;
+  const auto donors_at = [&](index_type r) {
+    cloud c(3, static_cast<index_type>(donors.size()));
+    for (std::size_t i = 0; i < donors.size(); ++i) c.col(static_cast<index_type>(i)) = raw.position(r, donors[i]);
+    return c;
+  };
+  const bool before = g.begin > 0, after = g.end < raw.frames();
+  const cloud reference = donors_at(before ? g.begin - 1 : g.end);
+  // The marker in the reference pose of the donors, seen from each boundary.
+  const point local_before = before ? raw.position(g.begin - 1, m) : point::Zero();
+  const point local_after =
+      after ? point(geometry::fit_rigid<Real>(reference, donors_at(g.end)).inverse()(raw.position(g.end, m))) : point::Zero();
+  std::vector<point> out;
+  out.reserve(static_cast<std::size_t>(rows.size()));
+  const Real span = Real(g.end - (g.begin - 1));
+  for (index_type r = rows.lo; r <= rows.hi; ++r) {
+    point local = before ? local_before : local_after;
+    if (before && after) {
+      const Real w = Real(r - (g.begin - 1)) / span;
+      local = (Real(1) - w) * local_before + w * local_after;
+    }
+    out.push_back(geometry::fit_rigid<Real>(reference, donors_at(r))(local));
+  }
+  return out;
+}
+
+} // namespace detail
+
+/// Fills every gap of `raw` by rigid-body fill (see `rigid_body`). The filled positions meet
+/// the valid samples at both ends of an interior gap exactly: the marker's place in the
+/// donors' frame is interpolated between the two ends rather than frozen at one. Gaps where
+/// fewer than three donors are valid over the gap and its boundary rows are declined (NaN,
+/// `method_declined`); edge gaps (under `hold` or `extrapolate`) keep the place the marker
+/// has in the donors' frame at their one boundary.
+///
+/// Throws `gapless::invalid_argument` for an explicit donor list of fewer than three markers,
+/// with an unknown name, or naming a marker twice.
+template <std::floating_point Real>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const rigid_body& method, const fill_options& options = {}) {
+  const auto given = detail::marker_indices(raw, method.donors, "rigid-body fill");
+  gapless::detail::expects(given.empty() || given.size() >= 3, [&] {
+    return "rigid-body fill: " + std::to_string(given.size()) + " donors given; a rigid body needs at least 3";
+  });
+  for (std::size_t i = 0; i < given.size(); ++i)
+    for (std::size_t j = i + 1; j < given.size(); ++j)
+      gapless::detail::expects(given[i] != given[j], [&] {
+        return "rigid-body fill: donor \"" + method.donors[i] + "\" is named twice";
+      });
+  gapless::detail::expects(given.size() > 0 || method.max_donors >= 3, [&] {
+    return "rigid-body fill: max_donors = " + std::to_string(method.max_donors) + "; a rigid body needs at least 3";
+  });
+  return detail::fill_across_markers(
+      raw, given.empty() ? std::string("rigid body (automatic donors)") : std::string("rigid body (given donors)"), options,
+      1, [&](index_type m, const gap& g, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
+        std::vector<index_type> donors;
+        if (!given.empty()) {
+          for (const index_type d : given)
+            if (d != m && detail::valid_over(raw, d, rows.lo, rows.hi)) donors.push_back(d);
+          if (donors.size() < given.size() - (std::find(given.begin(), given.end(), m) != given.end() ? 1 : 0))
+            return std::nullopt; // a given donor is missing: the segment is incomplete
+        } else {
+          std::vector<std::pair<double, index_type>> ranked;
+          for (index_type d = 0; d < raw.markers(); ++d) {
+            if (d == m || !detail::valid_over(raw, d, rows.lo, rows.hi)) continue;
+            const double score = detail::distance_variation(raw, m, d, g);
+            if (std::isfinite(score)) ranked.emplace_back(score, d);
+          }
+          std::sort(ranked.begin(), ranked.end());
+          const index_type at = g.begin > 0 ? g.begin - 1 : g.end;
+          double third = 0; // beyond three, a donor must be about as rigid as the third
+          for (const auto& [score, d] : ranked) {
+            if (static_cast<index_type>(donors.size()) >= method.max_donors) break;
+            if (donors.size() >= 3 && score > 2 * third + 0.5) break;
+            const auto p = raw.position(at, d);
+            if (donors.size() == 1 && (p - raw.position(at, donors[0])).norm() < Real(1)) continue;
+            if (donors.size() == 2) {
+              const auto a = raw.position(at, donors[0]), b = raw.position(at, donors[1]);
+              if (detail::distance_to_line(p, a, b) < std::max(1.0, 0.1 * double((b - a).norm()))) continue;
+            }
+            donors.push_back(d);
+            if (donors.size() == 3) third = score;
+          }
+        }
+        if (donors.size() < 3) return std::nullopt;
+        detail::prediction<Real> p{detail::rigid_prediction(raw, m, g, rows, donors), "donors"};
+        for (const index_type d : donors) p.note += " " + raw.marker_name(d);
+        return p;
+      });
+}
+
+} // namespace gapless::fill

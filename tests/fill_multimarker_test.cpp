@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: MIT
+// Gap filling across markers — pattern (Nexus), rigid body (Kabsch), PCA (Gløersen & Federolf
+// 2016) — and the rigid fit they stand on: exact on motions each method models, continuous
+// at the gap ends, declining (NaN, reported) what it cannot fill, never touching a valid
+// sample; and better than per-channel interpolation on long gaps in the real recordings.
+#include <doctest/doctest.h>
+
+#include <gapless/fill.hpp>
+#include <gapless/fill/pattern.hpp>
+#include <gapless/fill/pca.hpp>
+#include <gapless/fill/rigid.hpp>
+#include <gapless/geometry/rigid.hpp>
+#include <gapless/interp/linear.hpp>
+
+#include "c3d/c3d.hpp"
+#include "test_support.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+using gapless::clip;
+using gapless::index_type;
+using gapless::testing::valid_samples_unchanged;
+namespace fill = gapless::fill;
+namespace geometry = gapless::geometry;
+
+namespace {
+
+template <class Real>
+using vec3 = Eigen::Matrix<Real, 3, 1>;
+
+/// A rotation about a unit axis by `angle` radians, in Real.
+template <class Real>
+Eigen::Matrix<Real, 3, 3> rotation(double angle, vec3<double> axis) {
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix().cast<Real>();
+}
+
+/// Markers 0–3 a rigid body turning and moving; marker 4 wanders on its own; marker 5 is
+/// marker 0 plus an offset that changes linearly with time.
+template <class Real>
+clip<Real> moving_body(index_type frames = 400) {
+  clip<Real> c({"A", "B", "C", "D", "LOOSE", "FOLLOWER"}, frames, {100.0, 1});
+  const std::vector<vec3<double>> body{{0, 0, 0}, {120, 0, 10}, {0, 90, -20}, {60, 40, 80}};
+  for (index_type r = 0; r < frames; ++r) {
+    const double t = double(r) / 100.0;
+    const auto R = rotation<double>(0.9 * std::sin(1.1 * t), {0.3, 1.0, 0.2});
+    const vec3<double> origin{300 * std::sin(0.7 * t), 200 * std::cos(0.5 * t), 900 + 50 * t};
+    for (index_type m = 0; m < 4; ++m) c.set_position(r, m, (R * body[std::size_t(m)] + origin).cast<Real>());
+    c.set_position(r, 4, vec3<double>(500 * std::sin(2.3 * t), -400 + 90 * t * t, 700 * std::cos(1.7 * t)).cast<Real>());
+    c.set_position(r, 5, (R * body[0] + origin + vec3<double>(40 + 10 * t, -30, 5 * t)).cast<Real>());
+  }
+  return c;
+}
+
+template <class Real>
+void cut(clip<Real>& c, index_type m, index_type begin, index_type end) {
+  for (index_type r = begin; r < end; ++r) c.set_gap(r, m);
+}
+
+template <class Real>
+double max_error(const clip<Real>& filled, const clip<Real>& truth, index_type m, index_type begin, index_type end) {
+  double e = 0;
+  for (index_type r = begin; r < end; ++r) e = std::max(e, double((filled.position(r, m) - truth.position(r, m)).norm()));
+  return e;
+}
+
+template <class Real>
+double tolerance() {
+  return std::is_same_v<Real, float> ? 0.05 : 1e-8; // mm, on coordinates of ~1000 mm
+}
+
+} // namespace
+
+TEST_CASE_TEMPLATE("fit_rigid recovers a rotation and translation, never a reflection", Real, float, double) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-200, 200);
+  Eigen::Matrix<Real, 3, Eigen::Dynamic> from(3, 6), to(3, 6);
+  const auto R = rotation<Real>(1.2, {1, -2, 0.5});
+  const vec3<Real> t(10, -20, 300);
+  for (int i = 0; i < 6; ++i) {
+    from.col(i) = vec3<double>(u(rng), u(rng), u(rng)).cast<Real>();
+    to.col(i) = R * from.col(i) + t;
+  }
+  const auto fit = geometry::fit_rigid<Real>(from, to);
+  CHECK((fit.rotation - R).norm() < Real(std::is_same_v<Real, float> ? 1e-5 : 1e-12));
+  CHECK((fit.translation - t).norm() < Real(std::is_same_v<Real, float> ? 1e-3 : 1e-9));
+  CHECK((fit.inverse() * fit).rotation.isIdentity(Real(1e-5)));
+  // A mirrored target still gets a proper rotation.
+  Eigen::Matrix<Real, 3, Eigen::Dynamic> mirrored = to;
+  mirrored.row(0) *= Real(-1);
+  CHECK(geometry::fit_rigid<Real>(from, mirrored).rotation.determinant() == doctest::Approx(1.0).epsilon(1e-5));
+  // Weights: a zero weight drops a point.
+  Eigen::Matrix<Real, 3, Eigen::Dynamic> noisy = to;
+  noisy.col(5) += vec3<Real>(50, 0, 0);
+  const std::vector<Real> w{1, 1, 1, 1, 1, 0};
+  CHECK((geometry::fit_rigid<Real>(from, noisy, w).rotation - R).norm() < Real(1e-4));
+  CHECK_THROWS_WITH_AS(geometry::fit_rigid<Real>(from, to.leftCols(5)), doctest::Contains("6 source points and 5 target"),
+                       gapless::invalid_argument);
+  CHECK_THROWS_WITH_AS(geometry::fit_rigid<Real>(from, to, std::vector<Real>(6, Real(0))),
+                       doctest::Contains("every weight is zero"), gapless::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("pattern fill follows the donor: Nexus's lin_F + D - lin_D", Real, float, double) {
+  const auto truth = moving_body<Real>();
+  auto raw = truth;
+  cut(raw, 5, 100, 180); // FOLLOWER = A + an offset linear in time: exact with donor A
+  cut(raw, 1, 250, 260);
+  const auto filled = fill::fill_gaps(raw, fill::pattern{.donor = "A"});
+  CHECK(valid_samples_unchanged(raw, filled.filled));
+  CHECK(max_error(filled.filled, truth, 5, 100, 180) < tolerance<Real>());
+  // The formula itself, at one row, for the gap of B (donor A).
+  const index_type r = 255, b = 249, e = 260;
+  const Real w = Real(r - b) / Real(e - b);
+  const vec3<Real> lin_f = (1 - w) * raw.position(b, 1) + w * raw.position(e, 1);
+  const vec3<Real> lin_d = (1 - w) * raw.position(b, 0) + w * raw.position(e, 0);
+  CHECK((filled.filled.position(r, 1) - (lin_f + raw.position(r, 0) - lin_d)).norm() < Real(tolerance<Real>()));
+  CHECK(filled.report.filled_gaps() == 2);
+  CHECK(filled.report.gaps[0].note == "donor A");
+
+  // The automatic donor of FOLLOWER is A (its offset from A changes least).
+  const auto automatic = fill::fill_gaps(raw, fill::pattern{});
+  CHECK(max_error(automatic.filled, truth, 5, 100, 180) < tolerance<Real>());
+  for (const auto& g : automatic.report.gaps)
+    if (g.marker == "FOLLOWER") CHECK(g.note == "donor A");
+
+  // The donor missing inside the gap: declined, left NaN, reported.
+  auto both = raw;
+  cut(both, 0, 150, 151);
+  const auto declined = fill::fill_gaps(both, fill::pattern{.donor = "A"});
+  CHECK(declined.filled.is_gap(120, 5));
+  CHECK(valid_samples_unchanged(both, declined.filled));
+  bool reported = false;
+  for (const auto& g : declined.report.gaps)
+    reported = reported || (g.marker == "FOLLOWER" && g.outcome == fill::gap_outcome::method_declined);
+  CHECK(reported);
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::pattern{.donor = "NOPE"}),
+                       doctest::Contains("donor \"NOPE\" is not a marker"), gapless::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("rigid-body fill rebuilds a marker of a turning body exactly", Real, float, double) {
+  const auto truth = moving_body<Real>();
+  auto raw = truth;
+  cut(raw, 3, 60, 260); // 2 s of D while the body turns by up to ±50°
+  for (const auto& method : {fill::rigid_body{.donors = {"A", "B", "C"}}, fill::rigid_body{}}) {
+    const auto filled = fill::fill_gaps(raw, method);
+    CHECK(valid_samples_unchanged(raw, filled.filled));
+    CHECK(max_error(filled.filled, truth, 3, 60, 260) < 10 * tolerance<Real>());
+    REQUIRE(filled.report.gaps.size() == 1);
+    CHECK(filled.report.gaps[0].outcome == fill::gap_outcome::filled);
+  }
+  // The automatic donors are the body's markers, not the loose one.
+  const auto automatic = fill::fill_gaps(raw, fill::rigid_body{});
+  CHECK(automatic.report.gaps[0].note.find("LOOSE") == std::string::npos);
+
+  // Edge gaps: left by default; under hold the marker keeps its place on the body.
+  auto edge = truth;
+  cut(edge, 2, 0, 50);
+  CHECK(fill::fill_gaps(edge, fill::rigid_body{}).report.gaps[0].outcome == fill::gap_outcome::edge_left);
+  const auto held = fill::fill_gaps(edge, fill::rigid_body{.donors = {"A", "B", "D"}}, {.edges = fill::edge_policy::hold});
+  CHECK(max_error(held.filled, truth, 2, 0, 50) < 10 * tolerance<Real>());
+
+  // A donor missing: declined. Too few donors: an error naming the count.
+  auto gappy = raw;
+  cut(gappy, 1, 100, 101);
+  const auto declined = fill::fill_gaps(gappy, fill::rigid_body{.donors = {"A", "B", "C"}});
+  for (const auto& g : declined.report.gaps)
+    if (g.marker == "D") CHECK(g.outcome == fill::gap_outcome::method_declined);
+  CHECK(declined.filled.is_gap(150, 3));
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::rigid_body{.donors = {"A", "B"}}),
+                       doctest::Contains("2 donors given; a rigid body needs at least 3"), gapless::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::rigid_body{.donors = {"A", "B", "A"}}),
+                       doctest::Contains("donor \"A\" is named twice"), gapless::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("PCA fill rebuilds correlated markers, meets the gap ends, declines without complete frames", Real,
+                   float, double) {
+  const auto truth = moving_body<Real>(600);
+  auto raw = truth;
+  cut(raw, 3, 200, 300);
+  cut(raw, 5, 400, 420);
+  const auto filled = fill::fill_gaps(raw, fill::pca{});
+  CHECK(valid_samples_unchanged(raw, filled.filled));
+  CHECK(filled.report.filled_gaps() == 2);
+  const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{});
+  const double pca_error = max_error(filled.filled, truth, 3, 200, 300);
+  CHECK(pca_error < 0.25 * max_error(linear.filled, truth, 3, 200, 300));
+  CHECK(pca_error < 15.0);
+  // Continuous at the ends: the first and last filled rows are as close to their valid
+  // neighbours as the true motion is.
+  for (const auto& [in, out] : {std::pair<index_type, index_type>{200, 199}, {299, 300}}) {
+    const double step = double((filled.filled.position(in, 3) - filled.filled.position(out, 3)).norm());
+    const double true_step = double((truth.position(in, 3) - truth.position(out, 3)).norm());
+    CHECK(step < true_step + 2.0);
+  }
+  // Without blending, the paper's raw reconstruction: same interior shape, jumps at the ends.
+  const auto paper = fill::fill_gaps(raw, fill::pca{.blend_ends = false});
+  CHECK(valid_samples_unchanged(raw, paper.filled));
+  CHECK(max_error(paper.filled, truth, 3, 200, 300) < 30.0);
+
+  // No other marker to learn from (the only other one is missing at the same time, so R2
+  // leaves it out): declined, reported, left NaN.
+  auto hopeless = truth.select_markers({"A", "LOOSE"});
+  cut(hopeless, 0, 100, 150);
+  cut(hopeless, 1, 120, 130);
+  const auto declined = fill::fill_gaps(hopeless, fill::pca{});
+  CHECK(declined.report.filled_gaps() == 0);
+  CHECK(declined.report.left_gaps() == static_cast<index_type>(declined.report.gaps.size()));
+  CHECK(valid_samples_unchanged(hopeless, declined.filled));
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::pca{.min_cumulative_sv = 1.5}),
+                       doctest::Contains("0 < min_cumulative_sv <= 1"), gapless::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("fill_options::markers fills only the named markers", Real, float, double) {
+  auto raw = moving_body<Real>();
+  cut(raw, 3, 60, 80);
+  cut(raw, 5, 60, 80);
+  const auto only = fill::fill_gaps(raw, fill::rigid_body{}, {.markers = {"D"}});
+  CHECK(!only.filled.is_gap(70, 3));
+  CHECK(only.filled.is_gap(70, 5));
+  CHECK(only.report.gaps.size() == 1);
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{}, {.markers = {"Q"}}),
+                       doctest::Contains("marker \"Q\" to fill is not a marker"), gapless::invalid_argument);
+}
+
+TEST_CASE("multi-marker fills beat linear interpolation on long gaps in real recordings") {
+  if (!gapless::testing::have_real_data()) return;
+  for (const std::string file : {"test1.c3d", "Vicon.c3d", "M1_02_v2_gest1_sample0.c3d"}) {
+    CAPTURE(file);
+    const auto truth = gapless::c3d::read(gapless::testing::real_data_dir() / file).points;
+    std::mt19937 rng(7);
+    double linear = 0, rigid = 0, pca = 0, pattern = 0;
+    int trials = 0;
+    const index_type len = static_cast<index_type>(0.5 * truth.rate());
+    for (int attempt = 0; attempt < 400 && trials < 6; ++attempt) {
+      const auto m = std::uniform_int_distribution<index_type>(0, truth.markers() - 1)(rng);
+      const auto b = std::uniform_int_distribution<index_type>(10, truth.frames() - len - 10)(rng);
+      bool complete = true, moves = false;
+      for (index_type r = b - 1; r <= b + len; ++r) complete = complete && !truth.is_gap(r, m);
+      if (!complete) continue;
+      moves = (truth.position(b - 1, m) - truth.position(b + len / 2, m)).norm() > 30;
+      if (!moves) continue;
+      auto raw = truth;
+      cut(raw, m, b, b + len);
+      const fill::fill_options only{.markers = {truth.marker_name(m)}};
+      const auto error = [&](const auto& method) {
+        const auto r = fill::fill_gaps(raw, method, only);
+        CHECK(valid_samples_unchanged(raw, r.filled));
+        return r.filled.is_gap(b, m) ? 1e9 : max_error(r.filled, truth, m, b, b + len);
+      };
+      linear += error(fill::channelwise<gapless::interp::linear<double>>{});
+      rigid += error(fill::rigid_body{});
+      pca += error(fill::pca{});
+      pattern += error(fill::pattern{});
+      ++trials;
+    }
+    REQUIRE(trials == 6);
+    MESSAGE(file << ": max error over 0.5 s gaps, mean of 6: linear " << linear / 6 << " mm, pattern " << pattern / 6
+                 << ", rigid " << rigid / 6 << ", pca " << pca / 6);
+    CHECK(rigid < 0.5 * linear);
+    CHECK(pca < 0.5 * linear);
+    CHECK(pattern < linear);
+  }
+}
