@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Gap filling across markers — pattern (Nexus), rigid body (Kabsch), PCA (Gløersen & Federolf
-// 2016) — and the rigid fit they stand on: exact on motions each method models, continuous
+// 2016), the automatic choice among them and the channel-wise fills — and the rigid fit they
+// stand on: exact on motions each method models, continuous
 // at the gap ends, declining (NaN, reported) what it cannot fill, never touching a valid
 // sample; and better than per-channel interpolation on long gaps in the real recordings.
 #include <doctest/doctest.h>
 
 #include <gapless/fill.hpp>
+#include <gapless/fill/auto.hpp>
 #include <gapless/fill/pattern.hpp>
 #include <gapless/fill/pca.hpp>
 #include <gapless/fill/rigid.hpp>
@@ -17,6 +19,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -214,6 +217,38 @@ TEST_CASE_TEMPLATE("PCA fill rebuilds correlated markers, meets the gap ends, de
                        doctest::Contains("0 < min_cumulative_sv <= 1"), gapless::invalid_argument);
 }
 
+TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recording supports", Real, float, double) {
+  const auto truth = moving_body<Real>(600);
+  auto raw = truth;
+  cut(raw, 3, 200, 300); // D of the rigid body: rigid and PCA can rebuild it, interpolation cannot
+  cut(raw, 4, 100, 103); // LOOSE, a short gap: interpolation is right here
+  cut(raw, 2, 0, 20);    // an edge gap, left under the default edge policy
+  const auto filled = fill::fill_gaps(raw, fill::automatic{});
+  CHECK(valid_samples_unchanged(raw, filled.filled));
+  CHECK(filled.report.filled_gaps() == 2);
+  CHECK(filled.filled.is_gap(10, 2));
+  const auto spline = fill::fill_gaps(raw, fill::channelwise<gapless::interp::cubic_spline<Real>>{});
+  CHECK(max_error(filled.filled, truth, 3, 200, 300) < 0.01 * max_error(spline.filled, truth, 3, 200, 300));
+  CHECK(max_error(filled.filled, truth, 4, 100, 103) < 1.0);
+  for (const auto& g : filled.report.gaps) {
+    CAPTURE(g.marker);
+    if (g.outcome == fill::gap_outcome::filled) CHECK(!g.note.empty());
+    if (g.marker == "D") CHECK(g.note.rfind("rigid", 0) == 0); // the exact method leads the blend
+  }
+  // One candidate only: the best alone.
+  const auto best = fill::fill_gaps(raw, fill::automatic{.combine = 1});
+  for (const auto& g : best.report.gaps)
+    if (g.marker == "D") CHECK(g.note == "rigid 1.00");
+  // Nothing to learn from and nothing to interpolate: declined, NaN, reported.
+  auto lonely = truth.select_markers({"A"});
+  for (index_type r = 1; r < lonely.frames(); ++r) lonely.set_gap(r, 0);
+  const auto declined = fill::fill_gaps(lonely, fill::automatic{}, {.edges = fill::edge_policy::hold});
+  CHECK(declined.report.filled_gaps() == 0);
+  CHECK(valid_samples_unchanged(lonely, declined.filled));
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::automatic{.combine = 0}), doctest::Contains("combine = 0"),
+                       gapless::invalid_argument);
+}
+
 TEST_CASE_TEMPLATE("fill_options::markers fills only the named markers", Real, float, double) {
   auto raw = moving_body<Real>();
   cut(raw, 3, 60, 80);
@@ -226,13 +261,13 @@ TEST_CASE_TEMPLATE("fill_options::markers fills only the named markers", Real, f
                        doctest::Contains("marker \"Q\" to fill is not a marker"), gapless::invalid_argument);
 }
 
-TEST_CASE("multi-marker fills beat linear interpolation on long gaps in real recordings") {
+TEST_CASE("multi-marker and auto fills beat linear interpolation on long gaps in real recordings") {
   if (!gapless::testing::have_real_data()) return;
   for (const std::string file : {"test1.c3d", "Vicon.c3d", "M1_02_v2_gest1_sample0.c3d"}) {
     CAPTURE(file);
     const auto truth = gapless::c3d::read(gapless::testing::real_data_dir() / file).points;
     std::mt19937 rng(7);
-    double linear = 0, rigid = 0, pca = 0, pattern = 0;
+    double linear = 0, rigid = 0, pca = 0, pattern = 0, automatic = 0;
     int trials = 0;
     const index_type len = static_cast<index_type>(0.5 * truth.rate());
     for (int attempt = 0; attempt < 400 && trials < 6; ++attempt) {
@@ -255,13 +290,15 @@ TEST_CASE("multi-marker fills beat linear interpolation on long gaps in real rec
       rigid += error(fill::rigid_body{});
       pca += error(fill::pca{});
       pattern += error(fill::pattern{});
+      automatic += error(fill::automatic{});
       ++trials;
     }
     REQUIRE(trials == 6);
     MESSAGE(file << ": max error over 0.5 s gaps, mean of 6: linear " << linear / 6 << " mm, pattern " << pattern / 6
-                 << ", rigid " << rigid / 6 << ", pca " << pca / 6);
+                 << ", rigid " << rigid / 6 << ", pca " << pca / 6 << ", auto " << automatic / 6);
     CHECK(rigid < 0.5 * linear);
     CHECK(pca < 0.5 * linear);
     CHECK(pattern < linear);
+    CHECK(automatic < 1.25 * std::min({rigid, pca, pattern}) + 0.05); // validated choice: near the best, or better
   }
 }

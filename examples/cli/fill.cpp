@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
-// gapless fill --method M [--max-gap FRAMES] [--edges leave|hold|extrapolate] IN.c3d OUT.c3d
+// gapless fill --method M [--donors A,B,C] [--markers A,B] [--max-gap FRAMES]
+//              [--edges leave|hold|extrapolate] [--min-valid N] [--list] IN.c3d OUT.c3d
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gapless/fill.hpp>
 #include <gapless/interp.hpp>
@@ -14,11 +17,28 @@ namespace gapless::cli {
 
 namespace {
 
-/// Calls `fn` with the channel-wise method named `name`.
+std::vector<std::string> split_names(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+/// Calls `fn` with the method named `name` (`donors` for pattern and rigid).
 template <class Fn>
-auto with_channelwise_method(const std::string& name, Fn&& fn) {
+auto with_method(const std::string& name, const std::vector<std::string>& donors, Fn&& fn) {
   using namespace gapless::interp;
   using fill::channelwise;
+  if (!donors.empty() && name != "pattern" && name != "rigid")
+    throw usage_error("--donors applies to --method pattern or rigid, not " + name);
+  if (name == "pattern") {
+    if (donors.size() > 1) throw usage_error("pattern fill takes one donor, got " + std::to_string(donors.size()));
+    return fn(fill::pattern{.donor = donors.empty() ? std::string() : donors[0]});
+  }
+  if (name == "rigid") return fn(fill::rigid_body{.donors = donors});
+  if (name == "pca") return fn(fill::pca{});
+  if (name == "auto") return fn(fill::automatic{});
   if (name == "linear") return fn(channelwise<linear<double>>{});
   if (name == "pchip") return fn(channelwise<pchip<double>>{});
   if (name == "spline") return fn(channelwise<cubic_spline<double>>{});
@@ -33,13 +53,16 @@ auto with_channelwise_method(const std::string& name, Fn&& fn) {
 const std::map<std::string, fill::edge_policy> edge_names{
     {"leave", fill::edge_policy::leave}, {"hold", fill::edge_policy::hold}, {"extrapolate", fill::edge_policy::extrapolate}};
 
-void print_fill_report(std::ostream& os, const clip<double>& c, const fill::fill_report& report) {
+void print_fill_report(std::ostream& os, const clip<double>& c, const fill::fill_report& report, bool list_filled) {
   os << "method " << report.method << ": filled " << report.filled_gaps() << " gaps (" << report.filled_frames()
      << " marker-frames); left " << report.left_gaps() << " gaps (" << report.left_frames() << " marker-frames)\n";
   for (const auto& g : report.gaps) {
-    if (g.outcome == fill::gap_outcome::filled) continue;
-    os << "  left  " << g.marker << " frames " << c.frame_number(g.gap.begin) << "-" << c.frame_number(g.gap.end - 1)
-       << " (" << g.gap.size() << " frames, " << to_string(g.gap.kind) << "): " << to_string(g.outcome) << '\n';
+    const bool filled = g.outcome == fill::gap_outcome::filled;
+    if (filled && !list_filled) continue;
+    os << (filled ? "  filled " : "  left   ") << g.marker << " frames " << c.frame_number(g.gap.begin) << "-"
+       << c.frame_number(g.gap.end - 1) << " (" << g.gap.size() << " frames, " << to_string(g.gap.kind)
+       << "): " << (filled ? (g.note.empty() ? std::string("filled") : g.note) : std::string(to_string(g.outcome)))
+       << '\n';
   }
 }
 
@@ -47,15 +70,22 @@ void print_fill_report(std::ostream& os, const clip<double>& c, const fill::fill
 
 void add_fill(CLI::App& app) {
   struct options {
-    std::string in, out, method = "spline", edges = "leave";
+    std::string in, out, method = "spline", edges = "leave", donors, markers;
     index_type max_gap = std::numeric_limits<index_type>::max();
     index_type min_valid = 2;
+    bool list = false;
   };
   auto o = std::make_shared<options>();
-  auto* sub = app.add_subcommand("fill", "Fill marker gaps channel by channel with a 1-D interpolant");
-  sub->add_option("--method", o->method, "Interpolant")
-      ->check(CLI::IsMember({"linear", "pchip", "spline", "natural-spline", "akima", "makima", "catmull-rom", "quintic"}))
+  auto* sub = app.add_subcommand("fill", "Fill marker gaps: channel by channel with a 1-D interpolant, or from other markers");
+  sub->add_option("--method", o->method,
+                  "Interpolant (linear, pchip, spline, natural-spline, akima, makima, catmull-rom, quintic) or "
+                  "multi-marker method (pattern, rigid, pca, auto)")
+      ->check(CLI::IsMember({"linear", "pchip", "spline", "natural-spline", "akima", "makima", "catmull-rom", "quintic",
+                             "pattern", "rigid", "pca", "auto"}))
       ->capture_default_str();
+  sub->add_option("--donors", o->donors, "Donor markers: one for pattern, three or more for rigid (default: chosen per gap)");
+  sub->add_option("--markers", o->markers, "Fill only these markers, comma-separated (default: all)");
+  sub->add_flag("--list", o->list, "List every gap filled and what filled it");
   sub->add_option("--max-gap", o->max_gap, "Longest gap to fill, in frames (longer gaps stay and are reported)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--edges", o->edges, "Gaps at the start or end: leave, hold or extrapolate")
@@ -69,12 +99,15 @@ void add_fill(CLI::App& app) {
   sub->callback([o] {
     refuse_to_overwrite(o->in, o->out);
     auto rec = load(o->in);
-    const fill::fill_options options{
-        .max_gap_frames = o->max_gap, .edges = edge_names.at(o->edges), .min_valid_samples = o->min_valid};
+    const fill::fill_options options{.max_gap_frames = o->max_gap,
+                                     .edges = edge_names.at(o->edges),
+                                     .min_valid_samples = o->min_valid,
+                                     .markers = split_names(o->markers)};
     const auto before = report_gaps(rec.points);
-    auto result = with_channelwise_method(o->method, [&](const auto& method) { return fill_gaps(rec.points, method, options); });
+    auto result = with_method(o->method, split_names(o->donors),
+                              [&](const auto& method) { return fill_gaps(rec.points, method, options); });
     std::cout << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
-    print_fill_report(std::cout, rec.points, result.report);
+    print_fill_report(std::cout, rec.points, result.report, o->list);
     rec.points = std::move(result.filled);
     const auto after = report_gaps(rec.points);
     std::cout << "after:  " << after.total_gaps() << " gaps, " << after.total_missing() << " missing marker-frames\n";

@@ -8,6 +8,7 @@
 //
 // Usage: gapless-fill-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,B.c3d,...] [--csv]
 #include <gapless/fill.hpp>
+#include <gapless/fill/auto.hpp>
 #include <gapless/fill/pattern.hpp>
 #include <gapless/fill/pca.hpp>
 #include <gapless/fill/rigid.hpp>
@@ -56,7 +57,8 @@ std::vector<method> methods() {
           make("quintic", fill::channelwise<interp::quintic_spline<double>>{}),
           make("pattern", fill::pattern{}),
           make("rigid", fill::rigid_body{}),
-          make("pca", fill::pca{})};
+          make("pca", fill::pca{}),
+          make("auto", fill::automatic{})};
 }
 
 struct trial {

@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file
-/// gapless fill: gap filling of whole clips.
+/// gapless fill: gap filling of whole clips, channel by channel or across markers.
 
+#include "gapless/fill/auto.hpp"
 #include "gapless/fill/bridge.hpp"
 #include "gapless/fill/channelwise.hpp"
+#include "gapless/fill/pattern.hpp"
+#include "gapless/fill/pca.hpp"
 #include "gapless/fill/report.hpp"
+#include "gapless/fill/rigid.hpp"

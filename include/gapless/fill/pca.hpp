@@ -50,12 +50,12 @@ namespace detail {
 struct pca_frame {
   Eigen::MatrixXd centred;   ///< frames × 3M
   Eigen::MatrixXd mean_path; ///< frames × 3 (zero when no marker is complete)
-  Eigen::MatrixXd distance;  ///< M × M mean distances (NaN when never valid together)
+  Eigen::MatrixXd distance;  ///< M × M mean distances from the markers to fill (NaN when never valid together or not asked)
   std::vector<std::vector<bool>> missing; ///< [marker][row]
 };
 
 template <class Real>
-pca_frame make_pca_frame(const clip<Real>& raw) {
+pca_frame make_pca_frame(const clip<Real>& raw, const std::vector<bool>& to_fill) {
   const index_type n = raw.frames(), markers = raw.markers();
   pca_frame f;
   f.centred = raw.data().template cast<double>();
@@ -77,7 +77,8 @@ pca_frame make_pca_frame(const clip<Real>& raw) {
   const index_type step = std::max<index_type>(1, n / 500);
   f.distance = Eigen::MatrixXd::Constant(markers, markers, std::nan(""));
   for (index_type a = 0; a < markers; ++a)
-    for (index_type b = a; b < markers; ++b) {
+    for (index_type b = 0; b < markers; ++b) {
+      if (!to_fill[std::size_t(a)] || (to_fill[std::size_t(b)] && b < a)) continue;
       double sum = 0;
       index_type count = 0;
       for (index_type r = 0; r < n; r += step)
@@ -202,7 +203,7 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const pca& method, const fill
                                     std::to_string(method.missing_marker_weight) + ", " +
                                     std::to_string(method.min_cumulative_sv);
                            });
-  const detail::pca_frame frame = detail::make_pca_frame(raw);
+  const detail::pca_frame frame = detail::make_pca_frame(raw, detail::selected_markers(raw, options));
   // One reconstruction per marker, of all its gap rows and their boundary rows.
   index_type cached_marker = -1;
   std::optional<Eigen::MatrixXd> cached;
