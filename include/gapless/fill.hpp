@@ -10,3 +10,4 @@
 #include "gapless/fill/pca.hpp"
 #include "gapless/fill/report.hpp"
 #include "gapless/fill/rigid.hpp"
+#include "gapless/fill/virtual_marker.hpp"
