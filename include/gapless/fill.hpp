@@ -8,6 +8,7 @@
 #include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/pattern.hpp"
 #include "gapless/fill/pca.hpp"
+#include "gapless/fill/relabel.hpp"
 #include "gapless/fill/report.hpp"
 #include "gapless/fill/rigid.hpp"
 #include "gapless/fill/virtual_marker.hpp"
