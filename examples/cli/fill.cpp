@@ -12,61 +12,9 @@
 #include <gapless/interp.hpp>
 
 #include "cli.hpp"
+#include "methods.hpp"
 
 namespace gapless::cli {
-
-namespace {
-
-std::vector<std::string> split_names(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream in(list);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-/// Calls `fn` with the method named `name` (`donors` for pattern and rigid).
-template <class Fn>
-auto with_method(const std::string& name, const std::vector<std::string>& donors, Fn&& fn) {
-  using namespace gapless::interp;
-  using fill::channelwise;
-  if (!donors.empty() && name != "pattern" && name != "rigid")
-    throw usage_error("--donors applies to --method pattern or rigid, not " + name);
-  if (name == "pattern") {
-    if (donors.size() > 1) throw usage_error("pattern fill takes one donor, got " + std::to_string(donors.size()));
-    return fn(fill::pattern{.donor = donors.empty() ? std::string() : donors[0]});
-  }
-  if (name == "rigid") return fn(fill::rigid_body{.donors = donors});
-  if (name == "pca") return fn(fill::pca{});
-  if (name == "auto") return fn(fill::automatic{});
-  if (name == "linear") return fn(channelwise<linear<double>>{});
-  if (name == "pchip") return fn(channelwise<pchip<double>>{});
-  if (name == "spline") return fn(channelwise<cubic_spline<double>>{});
-  if (name == "natural-spline") return fn(channelwise<cubic_spline<double>>{{.boundary = natural{}}});
-  if (name == "akima") return fn(channelwise<akima<double>>{});
-  if (name == "makima") return fn(channelwise<makima<double>>{});
-  if (name == "catmull-rom") return fn(channelwise<catmull_rom<double>>{});
-  if (name == "quintic") return fn(channelwise<quintic_spline<double>>{});
-  throw usage_error("unknown fill method \"" + name + "\"");
-}
-
-const std::map<std::string, fill::edge_policy> edge_names{
-    {"leave", fill::edge_policy::leave}, {"hold", fill::edge_policy::hold}, {"extrapolate", fill::edge_policy::extrapolate}};
-
-void print_fill_report(std::ostream& os, const clip<double>& c, const fill::fill_report& report, bool list_filled) {
-  os << "method " << report.method << ": filled " << report.filled_gaps() << " gaps (" << report.filled_frames()
-     << " marker-frames); left " << report.left_gaps() << " gaps (" << report.left_frames() << " marker-frames)\n";
-  for (const auto& g : report.gaps) {
-    const bool filled = g.outcome == fill::gap_outcome::filled;
-    if (filled && !list_filled) continue;
-    os << (filled ? "  filled " : "  left   ") << g.marker << " frames " << c.frame_number(g.gap.begin) << "-"
-       << c.frame_number(g.gap.end - 1) << " (" << g.gap.size() << " frames, " << to_string(g.gap.kind)
-       << "): " << (filled ? (g.note.empty() ? std::string("filled") : g.note) : std::string(to_string(g.outcome)))
-       << '\n';
-  }
-}
-
-} // namespace
 
 void add_fill(CLI::App& app) {
   struct options {

@@ -16,6 +16,7 @@
 #include <gapless/filter.hpp>
 
 #include "cli.hpp"
+#include "methods.hpp"
 
 namespace gapless::cli {
 
@@ -58,11 +59,6 @@ double noise_variance(const clip<double>& c) {
   for (auto& v : d) v = std::abs(v - m);
   const double sigma6 = 1.4826 * median(d);
   return sigma6 * sigma6 / 6.0;
-}
-
-filter::padding_policy padding_of(const std::string& name) {
-  if (name == "scipy") return filter::padding::scipy{};
-  return filter::padding::matlab{};
 }
 
 /// The longest valid run of marker `m`: [begin, end).

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   gapless::cli::add_convert(app);
   gapless::cli::add_fill(app);
   gapless::cli::add_filter(app);
+  gapless::cli::add_clean(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -43,6 +43,24 @@ fails_with "fill --donors with a channel-wise method is refused" '--donors appli
   "$gapless" fill --method spline --donors RFIN "$work/raw.c3d" "$work/nope.c3d"
 fails_with "fill --method rigid with two donors is refused" 'a rigid body needs at least 3' \
   "$gapless" fill --method rigid --donors RFIN,RWRA "$work/raw.c3d" "$work/nope.c3d"
+cat >"$work/clean.json" <<'JSON'
+{"virtual_markers": [{"name": "T10", "donors": ["CLAV"], "offset": [-100, 0, -300]}],
+ "floor": {"enabled": true, "height_mm": -700}, "heading": {"enabled": true, "angle_deg": 30}}
+JSON
+check "clean runs every stage and reports each" bash -c \
+  "'$gapless' clean --config '$work/clean.json' '$work/raw.c3d' '$work/clean.c3d' > '$work/clean.txt' &&
+   for stage in relabel fill despike lowpass virtual floor/heading; do grep -q \"^\[\$stage\]\" '$work/clean.txt' || exit 1; done &&
+   '$gapless' info '$work/clean.c3d' | grep -q '^T10 '"
+check "clean --print-config prints JSON naming every stage" bash -c \
+  "'$gapless' clean --print-config | python3 -c 'import json,sys; d=json.load(sys.stdin); assert set(d)=={\"relabel\",\"fill\",\"despike\",\"lowpass\",\"virtual_markers\",\"floor\",\"heading\"}, d'"
+echo '{"fill": {"methd": "auto"}}' >"$work/typo.json"
+fails_with "clean refuses an unknown config option" 'unknown option "fill.methd"' \
+  "$gapless" clean --config "$work/typo.json" "$work/raw.c3d" "$work/typo.c3d"
+echo '{"fill": ' >"$work/broken.json"
+fails_with "clean refuses a config that is not JSON" 'is not valid JSON' \
+  "$gapless" clean --config "$work/broken.json" "$work/raw.c3d" "$work/broken.c3d"
+fails_with "clean never overwrites its input" 'overwrite' \
+  "$gapless" clean "$work/raw.c3d" "$work/raw.c3d"
 check "fill --max-gap leaves long gaps and lists them" bash -c \
   "'$gapless' fill --method pchip --max-gap 60 '$work/raw.c3d' '$work/limited.c3d' | grep -q 'longer than the maximum gap'"
 check "fill --edges hold leaves no gap at all" bash -c \

@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+// gapless clean IN.c3d OUT.c3d [--config FILE.json] [--print-config]
+// relabel → fill → despike → low-pass → virtual markers → floor and heading, one report per
+// stage. The JSON config names every option; `--print-config` prints the defaults.
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <gapless/fill.hpp>
+#include <gapless/filter.hpp>
+#include <gapless/geometry.hpp>
+
+#include "cli.hpp"
+#include "methods.hpp"
+
+namespace gapless::cli {
+
+namespace {
+
+using json = nlohmann::json;
+
+/// Every option of `gapless clean`, with its default.
+json default_config() {
+  return json::parse(R"({
+  "relabel": {"enabled": true, "max_pair_distance_mm": 600, "swap_ratio": 0.2, "min_jump_mm": 8,
+              "noise_factor": 5, "duplicate_mm": 4, "duplicate_fraction": 0.15},
+  "fill": {"enabled": true, "method": "auto", "donors": [], "max_gap_frames": 200, "edges": "leave",
+           "min_valid_samples": 2},
+  "despike": {"enabled": true, "method": "local-cubic", "half_window": 5, "sigmas": 3},
+  "lowpass": {"enabled": true, "cutoff_hz": 6, "order": 4, "padding": "matlab"},
+  "virtual_markers": [],
+  "floor": {"enabled": false, "height_mm": null, "markers": [], "percentile": 1, "clearance_mm": 0},
+  "heading": {"enabled": false, "angle_deg": null, "left": "LSHO", "right": "RSHO"}
+})");
+}
+
+/// `user` laid over `defaults`, refusing keys the defaults do not have (a typo is an error,
+/// not a silently ignored option). Arrays and nulls are replaced whole.
+json merged(const json& defaults, const json& user, const std::string& where) {
+  if (!user.is_object() || !defaults.is_object()) return user;
+  json out = defaults;
+  for (const auto& [key, value] : user.items()) {
+    if (!defaults.contains(key))
+      throw usage_error("config: unknown option \"" + where + key + "\" (gapless clean --print-config lists them)");
+    out[key] = defaults[key].is_object() ? merged(defaults[key], value, where + key + ".") : value;
+  }
+  return out;
+}
+
+template <class T>
+T get(const json& j, const char* key, const std::string& where) {
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    throw usage_error("config: \"" + where + "." + key + "\": " + e.what());
+  }
+}
+
+Eigen::Vector3d vector3(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3) throw usage_error("config: \"" + where + "\" must be an array of 3 numbers (mm)");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+void run_clean(const std::string& in, const std::string& out, const json& config) {
+  refuse_to_overwrite(in, out);
+  auto rec = load(in);
+  clip<double>& c = rec.points;
+  const auto before = report_gaps(c);
+  std::cout << "input: " << c.markers() << " markers, " << c.frames() << " frames at " << c.rate() << " Hz; "
+            << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
+
+  if (const auto& r = config["relabel"]; get<bool>(r, "enabled", "relabel")) {
+    const fill::relabel_options o{.max_pair_distance_mm = get<double>(r, "max_pair_distance_mm", "relabel"),
+                                  .swap_ratio = get<double>(r, "swap_ratio", "relabel"),
+                                  .min_jump_mm = get<double>(r, "min_jump_mm", "relabel"),
+                                  .noise_factor = get<double>(r, "noise_factor", "relabel"),
+                                  .duplicate_fraction = get<double>(r, "duplicate_fraction", "relabel"),
+                                  .duplicate_mm = get<double>(r, "duplicate_mm", "relabel")};
+    auto result = fill::repair_labels(c, o);
+    std::cout << "[relabel] " << result.changes.size() << " changes\n";
+    for (const auto& ch : result.changes)
+      std::cout << "  " << (ch.what == fill::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
+                << (ch.what == fill::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
+                << (ch.what == fill::label_change::kind::swap ? "" : ")") << " frames " << c.frame_number(ch.begin) << "-"
+                << c.frame_number(ch.end - 1) << '\n';
+    c = std::move(result.relabelled);
+  }
+  if (const auto& f = config["fill"]; get<bool>(f, "enabled", "fill")) {
+    const auto edges = get<std::string>(f, "edges", "fill");
+    if (!edge_names.contains(edges)) throw usage_error("config: \"fill.edges\" must be leave, hold or extrapolate");
+    const fill::fill_options o{.max_gap_frames = get<index_type>(f, "max_gap_frames", "fill"),
+                               .edges = edge_names.at(edges),
+                               .min_valid_samples = get<index_type>(f, "min_valid_samples", "fill")};
+    auto result = with_method(get<std::string>(f, "method", "fill"), get<std::vector<std::string>>(f, "donors", "fill"),
+                              [&](const auto& method) { return fill_gaps(c, method, o); });
+    std::cout << "[fill] ";
+    print_fill_report(std::cout, c, result.report, false);
+    c = std::move(result.filled);
+  }
+  if (const auto& d = config["despike"]; get<bool>(d, "enabled", "despike")) {
+    const auto method = get<std::string>(d, "method", "despike");
+    filter::filter_result<double> result;
+    if (method == "hampel")
+      result = filter::hampel(c, {.half_window = get<index_type>(d, "half_window", "despike"), .sigmas = get<double>(d, "sigmas", "despike")});
+    else if (method == "local-cubic")
+      result = filter::remove_spikes(c);
+    else
+      throw usage_error("config: \"despike.method\" must be hampel or local-cubic, got \"" + method + "\"");
+    std::cout << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
+    c = std::move(result.filtered);
+  }
+  if (const auto& l = config["lowpass"]; get<bool>(l, "enabled", "lowpass")) {
+    const auto cutoff = get<double>(l, "cutoff_hz", "lowpass");
+    const auto lowpass = filter::butterworth_lowpass<double>(get<int>(l, "order", "lowpass"), cutoff, c.rate());
+    auto result = filter::filtfilt(c, lowpass, padding_of(get<std::string>(l, "padding", "lowpass")));
+    std::cout << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
+              << result.report.skipped.size() << " too short, left as they were\n";
+    c = std::move(result.filtered);
+  }
+  const auto& virtuals = config["virtual_markers"];
+  if (!virtuals.is_array()) throw usage_error("config: \"virtual_markers\" must be an array");
+  for (std::size_t i = 0; i < virtuals.size(); ++i) {
+    const auto& v = virtuals[i];
+    const std::string where = "virtual_markers[" + std::to_string(i) + "]";
+    for (const auto& [key, value] : v.items())
+      if (key != "name" && key != "donors" && key != "offset" && key != "reference_frame" && key != "position")
+        throw usage_error("config: unknown option \"" + where + "." + key + "\"");
+    fill::virtual_marker vm{.name = get<std::string>(v, "name", where), .donors = get<std::vector<std::string>>(v, "donors", where)};
+    if (v.contains("offset")) vm.offset = vector3(v["offset"], where + ".offset");
+    if (v.contains("reference_frame")) vm.reference_row = get<long>(v, "reference_frame", where) - c.frame_number(0);
+    if (v.contains("position")) vm.reference_position = vector3(v["position"], where + ".position");
+    auto result = fill::add_virtual_marker(c, vm);
+    std::cout << "[virtual] " << vm.name << " from " << vm.donors.size() << " donors: " << result.missing_rows
+              << " frames without donors\n";
+    c = std::move(result.with_marker);
+  }
+  const auto& fl = config["floor"];
+  const auto& hd = config["heading"];
+  const bool floor_on = get<bool>(fl, "enabled", "floor"), heading_on = get<bool>(hd, "enabled", "heading");
+  if (floor_on || heading_on) {
+    geometry::floor_options floor{.height_mm = std::nullopt, .markers = get<std::vector<std::string>>(fl, "markers", "floor"),
+                                  .percentile = get<double>(fl, "percentile", "floor"),
+                                  .clearance_mm = get<double>(fl, "clearance_mm", "floor")};
+    if (!fl["height_mm"].is_null()) floor.height_mm = get<double>(fl, "height_mm", "floor");
+    if (!floor_on) floor.height_mm = 0.0; // no vertical shift
+    std::optional<geometry::heading_options> heading;
+    if (heading_on) {
+      heading = geometry::heading_options{.left = get<std::string>(hd, "left", "heading"), .right = get<std::string>(hd, "right", "heading")};
+      if (!hd["angle_deg"].is_null()) heading->angle_rad = get<double>(hd, "angle_deg", "heading") * std::numbers::pi / 180;
+    }
+    const double z0 = geometry::floor_height(c, floor);
+    const double angle = heading ? geometry::heading_angle(c, *heading) : 0.0;
+    c = geometry::transformed(c, geometry::floor_and_heading(c, floor, heading));
+    std::cout << "[floor/heading] floor was at z = " << std::fixed << std::setprecision(1) << z0 << " mm, heading "
+              << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y\n"
+              << std::defaultfloat;
+  }
+  // The virtual markers get labels, descriptions, residuals (0: processed) and empty masks.
+  const auto added = c.markers() - static_cast<index_type>(rec.labels.size());
+  if (added > 0) {
+    const index_type old_markers = c.markers() - added;
+    rec.descriptions.resize(static_cast<std::size_t>(c.markers()), "virtual marker (gapless clean)");
+    if (rec.residuals.size() > 0) rec.residuals.conservativeResize(Eigen::NoChange, c.markers());
+    if (rec.camera_masks.size() > 0) rec.camera_masks.conservativeResize(Eigen::NoChange, c.markers());
+    for (index_type m = old_markers; m < c.markers(); ++m)
+      for (index_type r = 0; r < c.frames(); ++r) {
+        if (rec.residuals.size() > 0) rec.residuals(r, m) = c.is_gap(r, m) ? -1.0f : 0.0f;
+        if (rec.camera_masks.size() > 0) rec.camera_masks(r, m) = 0;
+      }
+  }
+  rec.labels = c.marker_names();
+  const auto after = report_gaps(c);
+  std::cout << "output: " << c.markers() << " markers; " << after.total_gaps() << " gaps, " << after.total_missing()
+            << " missing marker-frames\n";
+  save(rec, in, out);
+  std::cout << "wrote " << out << '\n';
+}
+
+} // namespace
+
+void add_clean(CLI::App& app) {
+  struct options {
+    std::string in, out, config;
+    bool print_config = false;
+  };
+  auto o = std::make_shared<options>();
+  auto* sub = app.add_subcommand(
+      "clean", "Repair a raw recording: relabel, fill, despike, low-pass, virtual markers, floor and heading");
+  sub->add_option("--config", o->config, "JSON file of options (see --print-config for every option and its default)");
+  sub->add_flag("--print-config", o->print_config, "Print the default configuration and exit");
+  sub->add_option("IN", o->in, "C3D file to read");
+  sub->add_option("OUT", o->out, "C3D file to write (never the input)");
+  sub->callback([o] {
+    if (o->print_config) {
+      std::cout << default_config().dump(2) << '\n';
+      return;
+    }
+    if (o->in.empty() || o->out.empty()) throw usage_error("clean needs IN.c3d and OUT.c3d");
+    json config = default_config();
+    if (!o->config.empty()) {
+      std::ifstream file(o->config);
+      if (!file) throw usage_error("cannot read the config file " + o->config);
+      json user;
+      try {
+        user = json::parse(file);
+      } catch (const json::exception& e) {
+        throw usage_error("config " + o->config + " is not valid JSON: " + e.what());
+      }
+      config = merged(config, user, "");
+    }
+    run_clean(o->in, o->out, config);
+  });
+}
+
+} // namespace gapless::cli
