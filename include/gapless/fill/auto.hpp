@@ -7,13 +7,14 @@
 /// and the gap gets the inverse-error-weighted mean of the best candidates.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -42,45 +43,44 @@ struct automatic {
   index_type context_gaps = 6;
   index_type min_context_rows = 150;
   index_type max_context_rows = 1500;
+  /// The other markers the candidates may use: the nearest this many (mean distance).
+  index_type neighbours = 15;
   static constexpr const char* name = "auto";
 };
 
 namespace detail {
 
-template <class Real>
-struct candidate {
-  std::string name;
-  std::function<fill_result<Real>(const clip<Real>&, const fill_options&)> run;
-};
+inline constexpr std::array<const char*, 6> auto_candidate_names{"spline", "akima", "pchip", "pattern", "rigid", "pca"};
 
+/// The candidates' predictors over `c` (whose marker 0 is the one to fill).
 template <class Real>
-std::vector<candidate<Real>> auto_candidates() {
-  const auto make = [](std::string name, auto method) {
-    return candidate<Real>{std::move(name), [method](const clip<Real>& c, const fill_options& o) { return fill_gaps(c, method, o); }};
-  };
-  return {make("spline", channelwise<interp::cubic_spline<Real>>{}), make("akima", channelwise<interp::akima<Real>>{}),
-          make("pchip", channelwise<interp::pchip<Real>>{}),         make("pattern", pattern{}),
-          make("rigid", rigid_body{}),                               make("pca", pca{})};
+auto auto_predictors(const clip<Real>& c, const fill_options& o) {
+  std::vector<bool> first_only(static_cast<std::size_t>(c.markers()), false);
+  first_only[0] = true;
+  return std::make_tuple(channelwise_predictor(c, channelwise<interp::cubic_spline<Real>>{}, o),
+                         channelwise_predictor(c, channelwise<interp::akima<Real>>{}, o),
+                         channelwise_predictor(c, channelwise<interp::pchip<Real>>{}, o), pattern_predictor(c, pattern{}),
+                         rigid_predictor(c, rigid_body{}), pca_predictor(c, pca{}, first_only));
 }
 
 /// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
-/// b + length, inside [lo, hi), not overlapping each other or `avoid`, nearest to `avoid` first.
+/// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first.
 template <class Real>
 std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi,
                                     index_type count) {
-  const index_type length = avoid.size();
+  const index_type length = avoid.size(), apart = 2;
   std::vector<gap> out;
+  const auto clear_of = [&](index_type b, const gap& w) { return b + length + apart <= w.begin || w.end + apart <= b; };
   const auto usable = [&](index_type b) {
-    if (b - 1 < lo || b + length >= hi) return false;
-    if (b + length + 1 > avoid.begin - 1 && b - 1 < avoid.end + 1) return false;
+    if (b - 1 < lo || b + length >= hi || !clear_of(b, avoid)) return false;
     for (const gap& w : out)
-      if (b < w.end + 1 && w.begin < b + length + 1) return false;
+      if (!clear_of(b, w)) return false;
     for (index_type r = b - 1; r <= b + length; ++r)
       if (c.is_gap(r, m)) return false;
     return true;
   };
   const index_type step = std::max<index_type>(1, length / 2);
-  for (index_type offset = length + 2; static_cast<index_type>(out.size()) < count; offset += step) {
+  for (index_type offset = length + apart; static_cast<index_type>(out.size()) < count; offset += step) {
     const index_type left = avoid.begin - offset, right = avoid.end + offset - length;
     if (left - 1 < lo && right + length >= hi) break;
     if (usable(left)) out.push_back({left, left + length, gap_kind::interior});
@@ -89,108 +89,153 @@ std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap
   return out;
 }
 
-/// Mean 3-D error of marker m of `filled` against `truth` over rows [w.begin, w.end), or +inf
-/// when the fill left any of them missing.
-template <class Real>
-double window_error(const clip<Real>& filled, const clip<Real>& truth, index_type m, const gap& w) {
-  double sum = 0;
-  for (index_type r = w.begin; r < w.end; ++r) {
-    if (filled.is_gap(r, m)) return std::numeric_limits<double>::infinity();
-    sum += double((filled.position(r, m) - truth.position(r, m)).norm());
-  }
-  return sum / double(w.size());
+/// Calls `fn(k, predictor)` for every candidate of the tuple.
+template <class Tuple, class Fn>
+void for_each_candidate(Tuple& predictors, Fn&& fn) {
+  std::apply([&](auto&... p) {
+    std::size_t k = 0;
+    (fn(k++, p), ...);
+  }, predictors);
 }
 
 } // namespace detail
 
 /// Fills every gap of `raw` with the automatic method (see `automatic`). For a gap of marker
-/// m: the candidates fill, in the rows around it, `validation_gaps` artificial gaps of its
-/// length cut where m is valid (cutting as well every marker that is missing during the real
-/// gap, so each candidate faces the same missing donors), and are ranked by their mean 3-D
-/// error there; the gap gets the mean of the `combine` best candidates' fills weighted by
-/// 1 / error². With no room for a validation gap, the candidates are taken in the order
-/// rigid body, PCA, pattern, spline and the first that fills the gap is used. The report's
-/// note names the candidates used and their weights.
+/// m, the candidates work on the rows around it and m's `neighbours` nearest markers:
+/// `validation_gaps` artificial gaps of its length are cut where m is valid (cutting as well
+/// every marker that is missing during the real gap, so each candidate faces the same missing
+/// donors), each candidate rebuilds them, and the candidates are ranked by their mean squared
+/// 3-D error there; the gap gets the mean of the `combine` best candidates' fills weighted by
+/// 1 / that error. With no room for an artificial gap, the first of rigid body, PCA, pattern
+/// and spline that fills the gap is used. The report's note names the candidates used and
+/// their weights.
 template <std::floating_point Real>
 fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, const fill_options& options = {}) {
-  gapless::detail::expects(method.validation_gaps >= 0 && method.combine >= 1, [&] {
+  gapless::detail::expects(method.validation_gaps >= 0 && method.combine >= 1 && method.neighbours >= 1, [&] {
     return "auto fill: validation_gaps = " + std::to_string(method.validation_gaps) + ", combine = " +
-           std::to_string(method.combine) + "; expected validation_gaps >= 0 and combine >= 1";
+           std::to_string(method.combine) + ", neighbours = " + std::to_string(method.neighbours) +
+           "; expected validation_gaps >= 0, combine >= 1 and neighbours >= 1";
   });
-  const auto candidates = detail::auto_candidates<Real>();
   using point = typename clip<Real>::point;
+  constexpr std::size_t candidates = detail::auto_candidate_names.size();
+  // Mean distances between markers over up to ~200 rows, for the neighbour lists.
+  const index_type step = std::max<index_type>(1, raw.frames() / 200);
+  const auto neighbours_of = [&](index_type m) {
+    std::vector<std::pair<double, index_type>> by_distance;
+    for (index_type j = 0; j < raw.markers(); ++j) {
+      if (j == m) continue;
+      double sum = 0;
+      index_type n = 0;
+      for (index_type r = 0; r < raw.frames(); r += step)
+        if (!raw.is_gap(r, m) && !raw.is_gap(r, j)) sum += double((raw.position(r, m) - raw.position(r, j)).norm()), ++n;
+      if (n > 0) by_distance.emplace_back(sum / double(n), j);
+    }
+    std::sort(by_distance.begin(), by_distance.end());
+    std::vector<std::string> names{raw.marker_name(m)};
+    for (std::size_t k = 0; k < by_distance.size() && static_cast<index_type>(k) < method.neighbours; ++k)
+      names.push_back(raw.marker_name(by_distance[k].second));
+    return names;
+  };
+  index_type cached_marker = -1;
+  std::vector<std::string> local_markers;
   return detail::fill_across_markers(
       raw, "auto", options, 1, [&](index_type m, const gap& g, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
+        if (m != cached_marker) cached_marker = m, local_markers = neighbours_of(m);
         const index_type context =
             std::clamp<index_type>(method.context_gaps * g.size(), method.min_context_rows, method.max_context_rows);
         const index_type lo = std::max<index_type>(0, g.begin - context), hi = std::min<index_type>(raw.frames(), g.end + context);
-        const clip<Real> local = raw.sub_clip(lo, hi);
-        const gap local_gap{g.begin - lo, g.end - lo, g.kind};
-        // Markers missing anywhere over the gap and its boundary rows: cut them in the trials too.
-        std::vector<index_type> co_missing;
-        for (index_type j = 0; j < raw.markers(); ++j)
-          if (j != m && !detail::valid_over(raw, j, rows.lo, rows.hi)) co_missing.push_back(j);
+        const clip<Real> original = raw.sub_clip(lo, hi).select_markers(local_markers); // marker 0 is m
+        clip<Real> local = original; // with the trial gaps cut
+        const gap real{g.begin - lo, g.end - lo, g.kind};
+        const detail::span_rows real_rows{rows.lo - lo, rows.hi - lo};
+        std::vector<index_type> co_missing; // missing anywhere over the real gap and its boundary rows
+        for (index_type j = 1; j < local.markers(); ++j)
+          if (!detail::valid_over(local, j, real_rows.lo, real_rows.hi)) co_missing.push_back(j);
+        const auto windows = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps);
+        // Every candidate rebuilds each trial gap (cut on its own, then put back), and is
+        // scored there.
         fill_options o = options;
-        o.markers = {raw.marker_name(m)};
-        o.max_gap_frames = std::numeric_limits<index_type>::max();
-
-        std::vector<double> score(candidates.size(), 0.0);
-        const auto windows = detail::validation_windows(local, m, local_gap, 0, local.frames(), method.validation_gaps);
+        o.markers.clear();
+        std::array<double, candidates> score{};
+        std::array<std::optional<std::vector<point>>, candidates> fill{};
         for (const gap& w : windows) {
-          clip<Real> trial = local;
           for (index_type r = w.begin; r < w.end; ++r) {
-            trial.set_gap(r, m);
-            for (const index_type j : co_missing) trial.set_gap(r, j);
+            local.set_gap(r, 0);
+            for (const index_type j : co_missing) local.set_gap(r, j);
           }
-          fill_options trial_options = o;
-          trial_options.edges = edge_policy::leave;
-          for (std::size_t k = 0; k < candidates.size(); ++k) {
-            if (!std::isfinite(score[k])) continue;
-            const double e = detail::window_error(candidates[k].run(trial, trial_options).filled, local, m, w);
-            score[k] += e * e;
+          const auto span = detail::prediction_rows(w, local.frames());
+          auto trial_predictors = detail::auto_predictors(local, o);
+          detail::for_each_candidate(trial_predictors, [&](std::size_t k, auto& predict) {
+            if (!std::isfinite(score[k])) return;
+            const auto p = predict(0, w, span);
+            if (!p) {
+              score[k] = std::numeric_limits<double>::infinity();
+              return;
+            }
+            const auto values = detail::blended(local, 0, w, span, p->positions);
+            double error = 0;
+            for (index_type r = w.begin; r < w.end; ++r)
+              error += double((values[static_cast<std::size_t>(r - w.begin)] - original.position(r, 0)).norm());
+            error /= double(w.size());
+            score[k] += error * error;
+          });
+          for (index_type r = w.begin; r < w.end; ++r) {
+            local.set_position(r, 0, original.position(r, 0));
+            for (const index_type j : co_missing) local.set_position(r, j, original.position(r, j));
           }
         }
-        // The fills of the real gap, best score first.
-        std::vector<std::size_t> order(candidates.size());
-        for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+        // The real gap, on the rows as they were (PCA learns from every frame again), by the
+        // best candidates in turn until `combine` have filled it; without trials, the first
+        // of rigid body, PCA, pattern and spline that fills it.
+        std::vector<std::size_t> ranked;
         if (windows.empty()) {
-          const std::vector<std::string> fallback{"rigid", "pca", "pattern", "spline"};
-          order.clear();
-          for (const auto& name : fallback)
-            for (std::size_t k = 0; k < candidates.size(); ++k)
-              if (candidates[k].name == name) order.push_back(k);
+          for (const char* name : {"rigid", "pca", "pattern", "spline"})
+            for (std::size_t k = 0; k < candidates; ++k)
+              if (detail::auto_candidate_names[k] == std::string(name)) ranked.push_back(k);
         } else {
-          std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] < score[b]; });
+          for (std::size_t k = 0; k < candidates; ++k)
+            if (std::isfinite(score[k])) ranked.push_back(k);
+          std::stable_sort(ranked.begin(), ranked.end(), [&](std::size_t a, std::size_t b) { return score[a] < score[b]; });
         }
-        const auto wanted = static_cast<std::size_t>(windows.empty() ? 1 : method.combine);
-        std::vector<std::pair<std::size_t, clip<Real>>> fills;
-        for (const std::size_t k : order) {
-          if (fills.size() >= wanted || !std::isfinite(score[k])) break;
-          auto filled = candidates[k].run(local, o).filled;
-          bool complete = true;
-          for (index_type r = local_gap.begin; r < local_gap.end && complete; ++r) complete = !filled.is_gap(r, m);
-          if (complete) fills.emplace_back(k, std::move(filled));
+        const std::size_t wanted = windows.empty() ? 1 : static_cast<std::size_t>(method.combine);
+        std::vector<std::size_t> order;
+        auto predictors = detail::auto_predictors(original, o);
+        for (const std::size_t k : ranked) {
+          if (order.size() >= wanted) break;
+          detail::for_each_candidate(predictors, [&](std::size_t j, auto& predict) {
+            if (j != k) return;
+            if (const auto p = predict(0, real, real_rows)) {
+              fill[k] = detail::blended(original, 0, real, real_rows, p->positions);
+              order.push_back(k);
+            }
+          });
         }
-        if (fills.empty()) return std::nullopt;
+        if (order.empty()) return std::nullopt;
         std::vector<double> weight;
         double total = 0;
-        for (const auto& [k, f] : fills) {
+        for (const std::size_t k : order) {
           const double mse = windows.empty() ? 1.0 : score[k] / double(windows.size());
           weight.push_back(1.0 / (mse + 1e-6));
           total += weight.back();
         }
         detail::prediction<Real> p;
         std::ostringstream note;
-        for (std::size_t i = 0; i < fills.size(); ++i) {
+        note.precision(2);
+        for (std::size_t i = 0; i < order.size(); ++i) {
           weight[i] /= total;
-          note << (i ? " + " : "") << candidates[fills[i].first].name << ' ' << std::fixed;
-          note.precision(2);
-          note << weight[i];
+          note << (i ? " + " : "") << detail::auto_candidate_names[order[i]] << ' ' << std::fixed << weight[i];
         }
         p.note = note.str();
+        // Boundary rows are the data; the gap's rows the weighted mean (already blended, so
+        // the driver's own blending leaves them as they are).
         for (index_type r = rows.lo; r <= rows.hi; ++r) {
+          if (r < g.begin || r >= g.end) {
+            p.positions.push_back(raw.position(r, m));
+            continue;
+          }
           point sum = point::Zero();
-          for (std::size_t i = 0; i < fills.size(); ++i) sum += Real(weight[i]) * fills[i].second.position(r - lo, m);
+          for (std::size_t i = 0; i < order.size(); ++i)
+            sum += Real(weight[i]) * (*fill[order[i]])[static_cast<std::size_t>(r - g.begin)];
           p.positions.push_back(sum);
         }
         return p;

@@ -199,17 +199,24 @@ void for_each_interpolation(const std::vector<gap>& gaps, const std::vector<gap_
   }
 }
 
+/// Builds `F` over (t, channel[t]) and puts its values at `points` into `values`.
+template <class F, class Real>
+void evaluate_channel(std::span<const Real> channel, const std::vector<Real>& t, const std::vector<Real>& points,
+                      const typename F::options& options, std::vector<Real>& values) {
+  std::vector<Real> x(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) x[i] = channel[static_cast<std::size_t>(t[i])];
+  const F f(t, std::move(x), options);
+  values.resize(points.size());
+  f.evaluate(points, values, interp::derivative::value);
+}
+
 /// Builds `F` over (t, channel[t]) and writes its values at `points` into the NaN entries
 /// of `target`.
 template <class F, class Real>
 void interpolate_channel(std::span<const Real> channel, std::span<Real> target, const std::vector<Real>& t,
                          const std::vector<Real>& points, const typename F::options& options,
                          std::vector<Real>& values) {
-  std::vector<Real> x(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) x[i] = channel[static_cast<std::size_t>(t[i])];
-  const F f(t, std::move(x), options);
-  values.resize(points.size());
-  f.evaluate(points, values, interp::derivative::value);
+  evaluate_channel<F>(channel, t, points, options, values);
   for (std::size_t i = 0; i < points.size(); ++i) put_if_missing(target[static_cast<std::size_t>(points[i])], values[i]);
 }
 

@@ -55,6 +55,35 @@ double offset_variation(const clip<Real>& c, index_type f, index_type d, const g
 
 } // namespace detail
 
+namespace detail {
+
+/// The pattern rebuild of a gap of `raw` (see `fill_gaps(clip, pattern, options)`), as the
+/// callable `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes.
+/// Throws `gapless::invalid_argument` when the explicit donor is not a marker of `raw`.
+template <class Real>
+auto pattern_predictor(const clip<Real>& raw, const pattern& method) {
+  std::optional<index_type> explicit_donor;
+  if (!method.donor.empty()) explicit_donor = marker_indices(raw, {method.donor}, "pattern fill").front();
+  return [&raw, explicit_donor](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
+    std::optional<index_type> donor = explicit_donor;
+    if (!donor) {
+      double best = std::numeric_limits<double>::infinity();
+      for (index_type d = 0; d < raw.markers(); ++d) {
+        if (d == m || !valid_over(raw, d, rows.lo, rows.hi)) continue;
+        const double score = offset_variation(raw, m, d, g);
+        if (score < best) best = score, donor = d;
+      }
+    }
+    if (!donor || *donor == m || !valid_over(raw, *donor, rows.lo, rows.hi)) return std::nullopt;
+    prediction<Real> p{{}, "donor " + raw.marker_name(*donor)};
+    p.positions.reserve(static_cast<std::size_t>(rows.size()));
+    for (index_type r = rows.lo; r <= rows.hi; ++r) p.positions.push_back(raw.position(r, *donor));
+    return p;
+  };
+}
+
+} // namespace detail
+
 /// Fills every gap of `raw` by pattern fill: over the gap's rows the marker gets the donor's
 /// positions plus an offset that goes linearly from its offset at the row before the gap to
 /// its offset at the row after (Nexus's lin_F + D − lin_D). A gap whose donor is missing
@@ -65,26 +94,9 @@ double offset_variation(const clip<Real>& c, index_type f, index_type d, const g
 /// Throws `gapless::invalid_argument` when the explicit donor is not a marker of `raw`.
 template <std::floating_point Real>
 fill_result<Real> fill_gaps(const clip<Real>& raw, const pattern& method, const fill_options& options = {}) {
-  std::optional<index_type> explicit_donor;
-  if (!method.donor.empty()) explicit_donor = detail::marker_indices(raw, {method.donor}, "pattern fill").front();
   return detail::fill_across_markers(
-      raw, explicit_donor ? std::string("pattern (donor ") + method.donor + ")" : std::string("pattern (automatic donor)"),
-      options, 1, [&](index_type m, const gap& g, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
-        std::optional<index_type> donor = explicit_donor;
-        if (!donor) {
-          double best = std::numeric_limits<double>::infinity();
-          for (index_type d = 0; d < raw.markers(); ++d) {
-            if (d == m || !detail::valid_over(raw, d, rows.lo, rows.hi)) continue;
-            const double score = detail::offset_variation(raw, m, d, g);
-            if (score < best) best = score, donor = d;
-          }
-        }
-        if (!donor || *donor == m || !detail::valid_over(raw, *donor, rows.lo, rows.hi)) return std::nullopt;
-        detail::prediction<Real> p{{}, "donor " + raw.marker_name(*donor)};
-        p.positions.reserve(static_cast<std::size_t>(rows.size()));
-        for (index_type r = rows.lo; r <= rows.hi; ++r) p.positions.push_back(raw.position(r, *donor));
-        return p;
-      });
+      raw, method.donor.empty() ? std::string("pattern (automatic donor)") : "pattern (donor " + method.donor + ")", options, 1,
+      detail::pattern_predictor(raw, method));
 }
 
 } // namespace gapless::fill

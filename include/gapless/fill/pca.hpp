@@ -12,6 +12,7 @@
 #include <cmath>
 #include <concepts>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,10 @@ struct pca {
   bool blend_ends = true;
   /// Complete frames the principal components need at least.
   index_type min_complete_frames = 10;
+  /// Only the nearest this many other markers enter the model (0: every marker, as in the
+  /// paper). Markers beyond 3σ = 600 mm weigh less than 1.2 % anyway; fewer markers make the
+  /// model much cheaper (the automatic fill uses 15).
+  index_type neighbours = 0;
   static constexpr const char* name = "pca";
 };
 
@@ -118,6 +123,10 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
     }
     kept.push_back(j);
   }
+  if (o.neighbours > 0 && static_cast<index_type>(kept.size()) > o.neighbours + 1) {
+    std::sort(kept.begin() + 1, kept.end(), [&](index_type a, index_type b) { return f.distance(i, a) < f.distance(i, b); });
+    kept.resize(static_cast<std::size_t>(o.neighbours + 1));
+  }
   if (kept.size() < 3) return std::nullopt; // fewer than two other markers to learn from
   const auto cols = static_cast<index_type>(3 * kept.size());
   std::vector<index_type> complete;
@@ -185,15 +194,14 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
 
 } // namespace detail
 
-/// Fills every gap of `raw` by PCA (see `pca`): for each marker with gaps, the principal
-/// components of the normalised, distance-weighted coordinates over the complete frames, and
-/// its missing coordinates rebuilt from the other markers through them. Gaps of markers with
-/// too few complete frames, or fewer than two other markers to learn from, are declined
-/// (NaN, `method_declined`). With `blend_ends` (the
-/// default) the filled trajectory meets the valid samples at both ends of an interior gap;
-/// edge gaps keep the offset at their one boundary.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const pca& method, const fill_options& options = {}) {
+namespace detail {
+
+/// The PCA rebuild of a gap of `raw` (see `fill_gaps(clip, pca, options)`), as the callable
+/// `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes. The model of a
+/// marker is built at the first call for it, from `raw` as it is then, and rebuilds every gap
+/// of that marker; `to_fill` names the markers whose distances are needed.
+template <class Real>
+auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<bool>& to_fill) {
   gapless::detail::expects(method.weight_scale_mm > 0 && method.missing_marker_weight > 0 &&
                                method.min_cumulative_sv > 0 && method.min_cumulative_sv <= 1,
                            [&] {
@@ -203,35 +211,51 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const pca& method, const fill
                                     std::to_string(method.missing_marker_weight) + ", " +
                                     std::to_string(method.min_cumulative_sv);
                            });
-  const detail::pca_frame frame = detail::make_pca_frame(raw, detail::selected_markers(raw, options));
-  // One reconstruction per marker, of all its gap rows and their boundary rows.
-  index_type cached_marker = -1;
-  std::optional<Eigen::MatrixXd> cached;
-  std::map<index_type, index_type> row_of;
-  return detail::fill_across_markers(
-      raw, "pca", options, 1, [&](index_type m, const gap&, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
-        if (m != cached_marker) {
-          cached_marker = m;
-          row_of.clear();
-          std::vector<index_type> wanted;
-          for (const gap& h : find_gaps(raw, m)) {
-            const auto s = detail::prediction_rows(h, raw.frames());
-            for (index_type r = s.lo; r <= s.hi; ++r)
-              if (row_of.emplace(r, static_cast<index_type>(wanted.size())).second) wanted.push_back(r);
-          }
-          cached = detail::pca_reconstruct(frame, m, wanted, method);
-        }
-        if (!cached) return std::nullopt;
-        detail::prediction<Real> p;
-        for (index_type r = rows.lo; r <= rows.hi; ++r) {
-          const index_type q = row_of.at(r);
-          p.positions.push_back(cached->row(q).transpose().template cast<Real>());
-        }
-        if (!method.blend_ends) // keep the paper's values: make the blend a no-op at the ends
-          for (index_type r : {rows.lo, rows.hi})
-            if (!raw.is_gap(r, m)) p.positions[static_cast<std::size_t>(r - rows.lo)] = raw.position(r, m);
-        return p;
-      });
+  struct state {
+    pca_frame frame;
+    index_type marker = -1;
+    std::optional<Eigen::MatrixXd> rebuilt;
+    std::map<index_type, index_type> row_of;
+  };
+  auto cache = std::make_shared<state>();
+  cache->frame = make_pca_frame(raw, to_fill);
+  return [&raw, method, cache](index_type m, const gap&, const span_rows& rows) -> std::optional<prediction<Real>> {
+    state& st = *cache;
+    if (m != st.marker) { // one reconstruction per marker, of all its gap rows and their boundary rows
+      st.marker = m;
+      st.row_of.clear();
+      std::vector<index_type> wanted;
+      for (const gap& h : find_gaps(raw, m)) {
+        const auto s = prediction_rows(h, raw.frames());
+        for (index_type r = s.lo; r <= s.hi; ++r)
+          if (st.row_of.emplace(r, static_cast<index_type>(wanted.size())).second) wanted.push_back(r);
+      }
+      st.rebuilt = pca_reconstruct(st.frame, m, wanted, method);
+    }
+    if (!st.rebuilt) return std::nullopt;
+    prediction<Real> p;
+    for (index_type r = rows.lo; r <= rows.hi; ++r)
+      p.positions.push_back(st.rebuilt->row(st.row_of.at(r)).transpose().template cast<Real>());
+    if (!method.blend_ends) // keep the paper's values: make the blend a no-op at the ends
+      for (index_type r : {rows.lo, rows.hi})
+        if (!raw.is_gap(r, m)) p.positions[static_cast<std::size_t>(r - rows.lo)] = raw.position(r, m);
+    return p;
+  };
+}
+
+} // namespace detail
+
+/// Fills every gap of `raw` by PCA (see `pca`): for each marker with gaps, the principal
+/// components of the normalised, distance-weighted coordinates over the complete frames, and
+/// its missing coordinates rebuilt from the other markers through them. Gaps of markers with
+/// too few complete frames, or fewer than two other markers to learn from, are declined
+/// (NaN, `method_declined`). With `blend_ends` (the default) the filled trajectory meets the
+/// valid samples at both ends of an interior gap; edge gaps keep the offset at their one
+/// boundary.
+template <std::floating_point Real>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const pca& method, const fill_options& options = {}) {
+  return detail::fill_across_markers(raw, "pca", options, 1,
+                                     detail::pca_predictor(raw, method, detail::selected_markers(raw, options)));
 }
 
 } // namespace gapless::fill

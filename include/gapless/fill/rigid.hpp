@@ -97,18 +97,14 @@ std::vector<typename clip<Real>::point> rigid_prediction(const clip<Real>& raw, 
 
 } // namespace detail
 
-/// Fills every gap of `raw` by rigid-body fill (see `rigid_body`). The filled positions meet
-/// the valid samples at both ends of an interior gap exactly: the marker's place in the
-/// donors' frame is interpolated between the two ends rather than frozen at one. Gaps where
-/// fewer than three donors are valid over the gap and its boundary rows are declined (NaN,
-/// `method_declined`); edge gaps (under `hold` or `extrapolate`) keep the place the marker
-/// has in the donors' frame at their one boundary.
-///
-/// Throws `gapless::invalid_argument` for an explicit donor list of fewer than three markers,
-/// with an unknown name, or naming a marker twice.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const rigid_body& method, const fill_options& options = {}) {
-  const auto given = detail::marker_indices(raw, method.donors, "rigid-body fill");
+namespace detail {
+
+/// The rigid-body rebuild of a gap of `raw` (see `fill_gaps(clip, rigid_body, options)`), as
+/// the callable `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes.
+/// Throws `gapless::invalid_argument` for a bad donor list (see `fill_gaps`).
+template <class Real>
+auto rigid_predictor(const clip<Real>& raw, const rigid_body& method) {
+  const auto given = marker_indices(raw, method.donors, "rigid-body fill");
   gapless::detail::expects(given.empty() || given.size() >= 3, [&] {
     return "rigid-body fill: " + std::to_string(given.size()) + " donors given; a rigid body needs at least 3";
   });
@@ -120,43 +116,59 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const rigid_body& method, con
   gapless::detail::expects(given.size() > 0 || method.max_donors >= 3, [&] {
     return "rigid-body fill: max_donors = " + std::to_string(method.max_donors) + "; a rigid body needs at least 3";
   });
-  return detail::fill_across_markers(
-      raw, given.empty() ? std::string("rigid body (automatic donors)") : std::string("rigid body (given donors)"), options,
-      1, [&](index_type m, const gap& g, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
-        std::vector<index_type> donors;
-        if (!given.empty()) {
-          for (const index_type d : given)
-            if (d != m && detail::valid_over(raw, d, rows.lo, rows.hi)) donors.push_back(d);
-          if (donors.size() < given.size() - (std::find(given.begin(), given.end(), m) != given.end() ? 1 : 0))
-            return std::nullopt; // a given donor is missing: the segment is incomplete
-        } else {
-          std::vector<std::pair<double, index_type>> ranked;
-          for (index_type d = 0; d < raw.markers(); ++d) {
-            if (d == m || !detail::valid_over(raw, d, rows.lo, rows.hi)) continue;
-            const double score = detail::distance_variation(raw, m, d, g);
-            if (std::isfinite(score)) ranked.emplace_back(score, d);
-          }
-          std::sort(ranked.begin(), ranked.end());
-          const index_type at = g.begin > 0 ? g.begin - 1 : g.end;
-          double third = 0; // beyond three, a donor must be about as rigid as the third
-          for (const auto& [score, d] : ranked) {
-            if (static_cast<index_type>(donors.size()) >= method.max_donors) break;
-            if (donors.size() >= 3 && score > 2 * third + 0.5) break;
-            const auto p = raw.position(at, d);
-            if (donors.size() == 1 && (p - raw.position(at, donors[0])).norm() < Real(1)) continue;
-            if (donors.size() == 2) {
-              const auto a = raw.position(at, donors[0]), b = raw.position(at, donors[1]);
-              if (detail::distance_to_line(p, a, b) < std::max(1.0, 0.1 * double((b - a).norm()))) continue;
-            }
-            donors.push_back(d);
-            if (donors.size() == 3) third = score;
-          }
+  return [&raw, given, max_donors = method.max_donors](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
+    std::vector<index_type> donors;
+    if (!given.empty()) {
+      for (const index_type d : given)
+        if (d != m && valid_over(raw, d, rows.lo, rows.hi)) donors.push_back(d);
+      if (donors.size() < given.size() - (std::find(given.begin(), given.end(), m) != given.end() ? 1 : 0))
+        return std::nullopt; // a given donor is missing: the segment is incomplete
+    } else {
+      std::vector<std::pair<double, index_type>> ranked;
+      for (index_type d = 0; d < raw.markers(); ++d) {
+        if (d == m || !valid_over(raw, d, rows.lo, rows.hi)) continue;
+        const double score = distance_variation(raw, m, d, g);
+        if (std::isfinite(score)) ranked.emplace_back(score, d);
+      }
+      std::sort(ranked.begin(), ranked.end());
+      const index_type at = g.begin > 0 ? g.begin - 1 : g.end;
+      double third = 0; // beyond three, a donor must be about as rigid as the third
+      for (const auto& [score, d] : ranked) {
+        if (static_cast<index_type>(donors.size()) >= max_donors) break;
+        if (donors.size() >= 3 && score > 2 * third + 0.5) break;
+        const auto p = raw.position(at, d);
+        if (donors.size() == 1 && (p - raw.position(at, donors[0])).norm() < Real(1)) continue;
+        if (donors.size() == 2) {
+          const auto a = raw.position(at, donors[0]), b = raw.position(at, donors[1]);
+          if (distance_to_line(p, a, b) < std::max(1.0, 0.1 * double((b - a).norm()))) continue;
         }
-        if (donors.size() < 3) return std::nullopt;
-        detail::prediction<Real> p{detail::rigid_prediction(raw, m, g, rows, donors), "donors"};
-        for (const index_type d : donors) p.note += " " + raw.marker_name(d);
-        return p;
-      });
+        donors.push_back(d);
+        if (donors.size() == 3) third = score;
+      }
+    }
+    if (donors.size() < 3) return std::nullopt;
+    prediction<Real> p{rigid_prediction(raw, m, g, rows, donors), "donors"};
+    for (const index_type d : donors) p.note += " " + raw.marker_name(d);
+    return p;
+  };
+}
+
+} // namespace detail
+
+/// Fills every gap of `raw` by rigid-body fill (see `rigid_body`). The filled positions meet
+/// the valid samples at both ends of an interior gap exactly: the marker's place in the
+/// donors' frame is interpolated between the two ends rather than frozen at one. Gaps where
+/// fewer than three donors are valid over the gap and its boundary rows are declined (NaN,
+/// `method_declined`); edge gaps (under `hold` or `extrapolate`) keep the place the marker
+/// has in the donors' frame at their one boundary.
+///
+/// Throws `gapless::invalid_argument` for an explicit donor list of fewer than three markers,
+/// with an unknown name, or naming a marker twice.
+template <std::floating_point Real>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const rigid_body& method, const fill_options& options = {}) {
+  return detail::fill_across_markers(
+      raw, method.donors.empty() ? std::string("rigid body (automatic donors)") : std::string("rigid body (given donors)"),
+      options, 1, detail::rigid_predictor(raw, method));
 }
 
 } // namespace gapless::fill

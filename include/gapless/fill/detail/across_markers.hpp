@@ -39,27 +39,37 @@ bool valid_over(const clip<Real>& c, index_type m, index_type lo, index_type hi)
   return true;
 }
 
-/// Writes `predicted` (rows [rows.lo, rows.hi]) into the gap `g` of marker `m` of `out`:
-/// the mismatch between prediction and data at the boundary rows (the rows just outside the
-/// gap) is removed, blended linearly across the gap for an interior gap (so the filled
-/// trajectory meets both ends), constant for an edge gap. Only NaN samples are written.
+/// `predicted` (rows [rows.lo, rows.hi]) made to meet the data of marker m at the boundary
+/// rows of gap g (the rows just outside it): their mismatch is removed, blended linearly
+/// across the gap for an interior gap, constant for an edge gap. Returns the gap's rows.
 template <class Real>
-void write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const gap& g, const span_rows& rows,
-                   const std::vector<typename clip<Real>::point>& predicted) {
+std::vector<typename clip<Real>::point> blended(const clip<Real>& raw, index_type m, const gap& g, const span_rows& rows,
+                                                const std::vector<typename clip<Real>::point>& predicted) {
   using point = typename clip<Real>::point;
   const bool before = g.begin > 0, after = g.end < raw.frames();
   const point e0 = before ? point(raw.position(g.begin - 1, m) - predicted.front()) : point::Zero();
   const point e1 = after ? point(raw.position(g.end, m) - predicted.back()) : point::Zero();
   const Real span = Real(g.end - (g.begin - 1));
+  std::vector<point> out;
+  out.reserve(static_cast<std::size_t>(g.size()));
   for (index_type r = g.begin; r < g.end; ++r) {
     point correction = before ? e0 : e1;
     if (before && after) {
       const Real w = Real(r - (g.begin - 1)) / span;
       correction = (Real(1) - w) * e0 + w * e1;
     }
-    const point p = predicted[static_cast<std::size_t>(r - rows.lo)] + correction;
-    for (int a = 0; a < 3; ++a) put_if_missing(out.data()(r, 3 * m + a), p[a]);
+    out.push_back(predicted[static_cast<std::size_t>(r - rows.lo)] + correction);
   }
+  return out;
+}
+
+/// Writes the `blended` prediction into the NaN samples of gap g of marker m of `out`.
+template <class Real>
+void write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const gap& g, const span_rows& rows,
+                   const std::vector<typename clip<Real>::point>& predicted) {
+  const auto values = blended(raw, m, g, rows, predicted);
+  for (index_type r = g.begin; r < g.end; ++r)
+    for (int a = 0; a < 3; ++a) put_if_missing(out.data()(r, 3 * m + a), values[static_cast<std::size_t>(r - g.begin)][a]);
 }
 
 /// A method's rebuild of one gap: positions over the gap's `span_rows`, and what it used.
@@ -105,6 +115,50 @@ fill_result<Real> fill_across_markers(const clip<Real>& raw, std::string method_
     }
   }
   return result;
+}
+
+/// The channel-wise rebuild of one gap, as a predictor like the multi-marker methods': `F`
+/// built over the valid rows around the gap (the same knots `fill_gaps(clip, channelwise<F>)`
+/// uses for it) and evaluated over the gap; the boundary rows are the data. Edge gaps follow
+/// `o.edges` (`hold` repeats the nearest valid position). The automatic fill scores
+/// interpolants with it next to the methods across markers.
+template <class F, class Real>
+auto channelwise_predictor(const clip<Real>& raw, const channelwise<F>& method, const fill_options& o) {
+  return [&raw, method, o](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
+    const auto gaps = find_gaps(raw, m);
+    std::vector<gap_outcome> plan(gaps.size(), gap_outcome::too_long);
+    std::size_t target = gaps.size();
+    for (std::size_t k = 0; k < gaps.size(); ++k)
+      if (gaps[k] == g) target = k, plan[k] = gap_outcome::filled;
+    index_type valid = raw.frames();
+    for (const gap& h : gaps) valid -= h.size();
+    if (target == gaps.size() || valid < std::max<index_type>(o.min_valid_samples, static_cast<index_type>(F::minimum_points)))
+      return std::nullopt;
+    prediction<Real> p;
+    p.positions.resize(static_cast<std::size_t>(rows.size()));
+    for (index_type r = rows.lo; r <= rows.hi; ++r)
+      if (!raw.is_gap(r, m)) p.positions[static_cast<std::size_t>(r - rows.lo)] = raw.position(r, m);
+    if (g.kind != gap_kind::interior && o.edges == edge_policy::hold) {
+      const auto held = raw.position(g.kind == gap_kind::leading ? g.end : g.begin - 1, m);
+      for (index_type r = g.begin; r < g.end; ++r) p.positions[static_cast<std::size_t>(r - rows.lo)] = held;
+      return p;
+    }
+    if (g.kind != gap_kind::interior && o.edges == edge_policy::leave) return std::nullopt;
+    bool done = false;
+    std::vector<Real> values;
+    for_each_interpolation<F, Real>(gaps, plan, o, raw.frames(), [&](const std::vector<Real>& knots, const std::vector<Real>& at) {
+      for (int a = 0; a < 3; ++a) {
+        evaluate_channel<F>(raw.channel_span(m, static_cast<axis>(a)), knots, at, method.options, values);
+        for (std::size_t i = 0; i < at.size(); ++i) {
+          const auto r = static_cast<index_type>(at[i]);
+          if (r >= rows.lo && r <= rows.hi) p.positions[static_cast<std::size_t>(r - rows.lo)][a] = values[i];
+        }
+      }
+      done = true;
+    });
+    if (!done) return std::nullopt;
+    return p;
+  };
 }
 
 /// The markers named in `names`, as indices of `c`; throws naming the first unknown one.
