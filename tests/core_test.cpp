@@ -119,3 +119,19 @@ TEST_CASE("units") {
   CHECK(gapless::millimetres_per(gapless::length_unit::metre) == 1000.0);
   CHECK_THROWS_WITH_AS(gapless::parse_length_unit("furlong"), doctest::Contains("furlong"), gapless::invalid_argument);
 }
+
+TEST_CASE_TEMPLATE("mean_distance and nearest_markers", Real, float, double) {
+  gapless::clip<Real> c({"A", "B", "C", "D"}, 10, {100.0, 1});
+  for (gapless::index_type r = 0; r < 10; ++r) {
+    c.set_position(r, 0, {Real(r), 0, 0});
+    c.set_position(r, 1, {Real(r), Real(3), Real(4)});  // 5 mm from A
+    c.set_position(r, 2, {Real(r) + Real(r), 0, 0});     // r mm from A: mean 4.5
+    c.set_gap(r, 3);                                      // never seen
+  }
+  c.set_gap(0, 1);
+  CHECK(*gapless::mean_distance(c, 0, 1) == doctest::Approx(5.0));
+  CHECK(*gapless::mean_distance(c, 0, 2) == doctest::Approx(4.5));
+  CHECK(*gapless::mean_distance(c, 0, 2, 3) == doctest::Approx((0.0 + 3 + 6 + 9) / 4));
+  CHECK(!gapless::mean_distance(c, 0, 3).has_value());
+  CHECK(gapless::nearest_markers(c, 0) == std::vector<gapless::index_type>{2, 1});
+}

@@ -3,6 +3,7 @@
 // found and undone exactly; recordings without injected errors come back unchanged.
 #include <doctest/doctest.h>
 
+#include <gapless/core/distance.hpp>
 #include <gapless/fill/relabel.hpp>
 
 #include "c3d/c3d.hpp"
@@ -114,18 +115,10 @@ TEST_CASE("repair_labels on real recordings: injected swaps found and fixed, unt
     int file_injected = 0, file_fixed = 0;
     for (int attempt = 0; attempt < 2000 && file_injected < 12; ++attempt) {
       const auto a = std::uniform_int_distribution<index_type>(0, truth.markers() - 1)(rng);
-      // Its nearest neighbour (median distance over the rows both are seen).
-      index_type b = -1;
-      double best = 1e300;
-      for (index_type j = 0; j < truth.markers(); ++j) {
-        if (j == a) continue;
-        double sum = 0;
-        index_type k = 0;
-        for (index_type r = 0; r < truth.frames(); r += 10)
-          if (!truth.is_gap(r, a) && !truth.is_gap(r, j)) sum += (truth.position(r, a) - truth.position(r, j)).norm(), ++k;
-        if (k > 10 && sum / double(k) < best) best = sum / double(k), b = j;
-      }
-      if (b < 0) continue;
+      // Its nearest neighbour (mean distance over the rows both are seen).
+      const auto nearest = gapless::nearest_markers(truth, a, 10);
+      if (nearest.empty()) continue;
+      const index_type b = nearest.front();
       const index_type length = std::uniform_int_distribution<index_type>(10, 150)(rng);
       if (truth.frames() < length + 20) continue;
       const index_type begin = std::uniform_int_distribution<index_type>(5, truth.frames() - length - 5)(rng), end = begin + length;

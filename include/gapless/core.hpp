@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file
-/// gapless core: the clip container, time base, units, gap map and errors.
+/// gapless core: the clip container, time base, units, gap map, distances and errors.
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/distance.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/core/gaps.hpp"
 #include "gapless/core/units.hpp"

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/distance.hpp"
 #include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
 #include "gapless/fill/pattern.hpp"
@@ -121,19 +122,11 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
   // Mean distances between markers over up to ~200 rows, for the neighbour lists.
   const index_type step = std::max<index_type>(1, raw.frames() / 200);
   const auto neighbours_of = [&](index_type m) {
-    std::vector<std::pair<double, index_type>> by_distance;
-    for (index_type j = 0; j < raw.markers(); ++j) {
-      if (j == m) continue;
-      double sum = 0;
-      index_type n = 0;
-      for (index_type r = 0; r < raw.frames(); r += step)
-        if (!raw.is_gap(r, m) && !raw.is_gap(r, j)) sum += double((raw.position(r, m) - raw.position(r, j)).norm()), ++n;
-      if (n > 0) by_distance.emplace_back(sum / double(n), j);
-    }
-    std::sort(by_distance.begin(), by_distance.end());
     std::vector<std::string> names{raw.marker_name(m)};
-    for (std::size_t k = 0; k < by_distance.size() && static_cast<index_type>(k) < method.neighbours; ++k)
-      names.push_back(raw.marker_name(by_distance[k].second));
+    for (const index_type j : nearest_markers(raw, m, step)) {
+      if (static_cast<index_type>(names.size()) > method.neighbours) break;
+      names.push_back(raw.marker_name(j));
+    }
     return names;
   };
   index_type cached_marker = -1;
