@@ -1,5 +1,5 @@
 # gapless — the two Quick start commands and a few helpers.
-#   make demo    build the CLI; report, fill and denoise a clip the demo generates itself
+#   make demo    build the CLI; report, fill (makima, then auto), denoise and clean a clip the demo generates itself
 #   make test    build and run every test, in release and under ASan/UBSan
 #   make bench   build and run the benchmarks (Google Benchmark)
 JOBS ?= 2
@@ -19,7 +19,9 @@ demo:
 	build/release/examples/gapless info $(DEMO_DIR)/raw.c3d
 	build/release/examples/gapless fill --method makima --max-gap 60 $(DEMO_DIR)/raw.c3d $(DEMO_DIR)/filled.c3d
 	build/release/examples/gapless info $(DEMO_DIR)/filled.c3d
-	build/release/examples/gapless filter --despike --lowpass 6 $(DEMO_DIR)/filled.c3d $(DEMO_DIR)/clean.c3d
+	build/release/examples/gapless filter --despike --lowpass 6 $(DEMO_DIR)/filled.c3d $(DEMO_DIR)/denoised.c3d
+	build/release/examples/gapless fill --method auto --list $(DEMO_DIR)/raw.c3d $(DEMO_DIR)/auto.c3d
+	build/release/examples/gapless clean $(DEMO_DIR)/raw.c3d $(DEMO_DIR)/clean.c3d
 
 test: test-release test-asan
 
