@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
-#include <map>
 #include <string>
 #include <utility>
 #include <vector>

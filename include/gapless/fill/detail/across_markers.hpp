@@ -4,7 +4,7 @@
 /// The frame of every filler that rebuilds a marker from other markers (pattern, rigid body,
 /// PCA): plan each gap, ask the method for a prediction over the gap and its two boundary
 /// rows, blend the prediction's mismatch at the boundaries out, write only missing samples,
-/// report every gap.
+/// report every gap. Also the channel-wise rebuild of one gap in the same form, for `auto`.
 
 #include <algorithm>
 #include <cmath>
