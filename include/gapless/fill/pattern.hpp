@@ -32,17 +32,12 @@ namespace detail {
 /// How far F − D strays from constant near gap g (mm²), or +inf when too few rows are shared.
 template <class Real>
 double offset_variation(const clip<Real>& c, index_type f, index_type d, const gap& g) {
-  const index_type context = context_rows(g);
+  const auto sides = shared_context(c, f, d, g);
   double total = 0;
   index_type counted = 0;
-  for (const bool before : {true, false}) {
+  for (const auto* rows : {&sides.before, &sides.after}) {
     std::vector<typename clip<Real>::point> offsets;
-    for (index_type r = before ? g.begin - 1 : g.end, taken = 0; r >= 0 && r < c.frames() && taken < context;
-         r += before ? -1 : 1) {
-      if (c.is_gap(r, f) || c.is_gap(r, d)) continue;
-      offsets.push_back(c.position(r, f) - c.position(r, d));
-      ++taken;
-    }
+    for (const index_type r : *rows) offsets.push_back(c.position(r, f) - c.position(r, d));
     if (offsets.size() < 2) continue;
     typename clip<Real>::point mean = clip<Real>::point::Zero();
     for (const auto& o : offsets) mean += o;

@@ -199,7 +199,8 @@ namespace detail {
 /// The PCA rebuild of a gap of `raw` (see `fill_gaps(clip, pca, options)`), as the callable
 /// `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes. The model of a
 /// marker is built at the first call for it, from `raw` as it is then, and rebuilds every gap
-/// of that marker; `to_fill` names the markers whose distances are needed.
+/// of that marker; `to_fill` names the markers whose distances are needed. Nothing is
+/// computed before the first call.
 template <class Real>
 auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<bool>& to_fill) {
   gapless::detail::expects(method.weight_scale_mm > 0 && method.missing_marker_weight > 0 &&
@@ -212,13 +213,14 @@ auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<b
                                     std::to_string(method.min_cumulative_sv);
                            });
   struct state {
-    pca_frame frame;
+    std::optional<pca_frame> frame; // built at the first call: a predictor never asked costs nothing
+    std::vector<bool> to_fill;
     index_type marker = -1;
     std::optional<Eigen::MatrixXd> rebuilt;
     std::map<index_type, index_type> row_of;
   };
   auto cache = std::make_shared<state>();
-  cache->frame = make_pca_frame(raw, to_fill);
+  cache->to_fill = to_fill;
   return [&raw, method, cache](index_type m, const gap&, const span_rows& rows) -> std::optional<prediction<Real>> {
     state& st = *cache;
     if (m != st.marker) { // one reconstruction per marker, of all its gap rows and their boundary rows
@@ -230,7 +232,8 @@ auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<b
         for (index_type r = s.lo; r <= s.hi; ++r)
           if (st.row_of.emplace(r, static_cast<index_type>(wanted.size())).second) wanted.push_back(r);
       }
-      st.rebuilt = pca_reconstruct(st.frame, m, wanted, method);
+      if (!st.frame) st.frame = make_pca_frame(raw, st.to_fill);
+      st.rebuilt = pca_reconstruct(*st.frame, m, wanted, method);
     }
     if (!st.rebuilt) return std::nullopt;
     prediction<Real> p;

@@ -41,7 +41,9 @@ namespace detail {
 /// they share fewer than 3 rows there.
 template <class Real>
 double distance_variation(const clip<Real>& c, index_type f, index_type d, const gap& g) {
-  const auto rows = shared_context(c, f, d, g, context_rows(g));
+  const auto sides = shared_context(c, f, d, g);
+  std::vector<index_type> rows = sides.before;
+  rows.insert(rows.end(), sides.after.begin(), sides.after.end());
   if (rows.size() < 3) return std::numeric_limits<double>::infinity();
   double sum = 0, sum2 = 0;
   for (const index_type r : rows) {

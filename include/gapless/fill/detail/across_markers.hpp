@@ -175,22 +175,25 @@ std::vector<index_type> marker_indices(const clip<Real>& c, const std::vector<st
   return out;
 }
 
-/// Rows near gap g where both markers a and b are valid: up to `context` rows on each side,
-/// nearest first, stepping over rows where either is missing.
-template <class Real>
-std::vector<index_type> shared_context(const clip<Real>& c, index_type a, index_type b, const gap& g, index_type context) {
-  std::vector<index_type> rows;
-  index_type taken = 0;
-  for (index_type r = g.begin - 1; r >= 0 && taken < context; --r)
-    if (!c.is_gap(r, a) && !c.is_gap(r, b)) rows.push_back(r), ++taken;
-  taken = 0;
-  for (index_type r = g.end; r < c.frames() && taken < context; ++r)
-    if (!c.is_gap(r, a) && !c.is_gap(r, b)) rows.push_back(r), ++taken;
-  return rows;
-}
-
 /// Context rows the automatic donor choices look at on each side of a gap: as long as the
 /// gap, at least 20 and at most 200.
 inline index_type context_rows(const gap& g) { return std::clamp<index_type>(g.size(), 20, 200); }
+
+/// Rows near gap g where both markers a and b are valid: up to `context_rows(g)` rows before
+/// it and after it, nearest first, stepping over rows where either is missing.
+struct context_sides {
+  std::vector<index_type> before, after;
+};
+
+template <class Real>
+context_sides shared_context(const clip<Real>& c, index_type a, index_type b, const gap& g) {
+  const index_type context = context_rows(g);
+  context_sides rows;
+  for (index_type r = g.begin - 1; r >= 0 && static_cast<index_type>(rows.before.size()) < context; --r)
+    if (!c.is_gap(r, a) && !c.is_gap(r, b)) rows.before.push_back(r);
+  for (index_type r = g.end; r < c.frames() && static_cast<index_type>(rows.after.size()) < context; ++r)
+    if (!c.is_gap(r, a) && !c.is_gap(r, b)) rows.after.push_back(r);
+  return rows;
+}
 
 } // namespace gapless::fill::detail
