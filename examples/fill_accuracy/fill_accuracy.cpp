@@ -6,7 +6,8 @@
 // and gap length (docs/howto/fill.md carries the table).
 // A method's mean leaves out the trials it declined; their count follows a slash.
 //
-// Usage: gapless-fill-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,B.c3d,...] [--csv]
+// Usage: gapless-fill-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,B.c3d,...]
+//        [--methods auto,pca,...] [--csv]
 #include <gapless/fill.hpp>
 #include <gapless/fill/auto.hpp>
 #include <gapless/fill/pattern.hpp>
@@ -16,9 +17,11 @@
 
 #include "c3d/c3d.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <iomanip>
@@ -95,15 +98,19 @@ std::vector<std::string> split(const std::string& s) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << "usage: gapless-fill-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,...] [--csv]\n";
-    return 2;
+constexpr const char* usage =
+    "usage: gapless-fill-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,...] [--methods auto,pca,...] [--csv]\n";
+
+int run(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::cerr << usage;
+    return argc < 2 ? 2 : 0;
   }
   const std::filesystem::path dir = argv[1];
   int trials = 20;
   unsigned seed = 1;
   bool csv = false;
+  std::vector<std::string> chosen; // methods to run; empty: all
   std::vector<std::string> files{"M1_02_v2_gest1_sample0.c3d", "ART-Human_hands_real_no6dof.c3d", "test1.c3d",
                                  "Vicon.c3d", "golfswing1.c3d", "Sample_Jump2.c3d", "Qualisys.c3d",
                                  "kinematics_tennis_serve.c3d"};
@@ -112,14 +119,21 @@ int main(int argc, char** argv) {
     if (a == "--trials" && i + 1 < argc) trials = std::atoi(argv[++i]);
     else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--files" && i + 1 < argc) files = split(argv[++i]);
+    else if (a == "--methods" && i + 1 < argc) chosen = split(argv[++i]);
     else if (a == "--csv") csv = true;
     else {
-      std::cerr << "unknown argument " << a << '\n';
+      std::cerr << "unknown argument " << a << '\n' << usage;
       return 2;
     }
   }
   const std::vector<double> lengths{0.05, 0.1, 0.2, 0.4, 0.8, 1.6};
-  const auto all = methods();
+  std::vector<method> all;
+  for (auto& m : methods())
+    if (chosen.empty() || std::find(chosen.begin(), chosen.end(), m.name) != chosen.end()) all.push_back(std::move(m));
+  if (all.empty()) {
+    std::cerr << "--methods names none of linear, pchip, spline, akima, makima, quintic, pattern, rigid, pca, auto\n";
+    return 2;
+  }
   // error[setting][length][method] summed over trials, and the count
   std::map<int, std::map<double, std::map<std::string, std::pair<double, int>>>> error;
   std::map<std::string, double> seconds;
@@ -209,10 +223,19 @@ int main(int argc, char** argv) {
       std::cout << '\n';
     }
     std::cout << "trials   ";
-    for (const double l : lengths) std::cout << std::right << std::setw(10) << error[setting][l]["linear"].second;
+    for (const double l : lengths) std::cout << std::right << std::setw(10) << error[setting][l][all.front().name].second;
     std::cout << '\n';
   }
   if (csv)
     for (const auto& [name, s] : seconds) std::cout << "time," << name << ',' << s << '\n';
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "gapless-fill-accuracy: " << e.what() << '\n';
+    return 1;
+  }
 }
