@@ -53,15 +53,22 @@ namespace detail {
 
 inline constexpr std::array<const char*, 6> auto_candidate_names{"spline", "akima", "pchip", "pattern", "rigid", "pca"};
 
-/// The candidates' predictors over `c` (whose marker 0 is the one to fill).
+/// The channel-wise candidates' predictors over `c` (spline, Akima, pchip): they see only the
+/// marker to fill.
 template <class Real>
-auto auto_predictors(const clip<Real>& c, const fill_options& o) {
-  std::vector<bool> first_only(static_cast<std::size_t>(c.markers()), false);
-  first_only[0] = true;
+auto channelwise_candidates(const clip<Real>& c, const fill_options& o) {
   return std::make_tuple(channelwise_predictor(c, channelwise<interp::cubic_spline<Real>>{}, o),
                          channelwise_predictor(c, channelwise<interp::akima<Real>>{}, o),
-                         channelwise_predictor(c, channelwise<interp::pchip<Real>>{}, o), pattern_predictor(c, pattern{}),
-                         rigid_predictor(c, rigid_body{}), pca_predictor(c, pca{}, first_only));
+                         channelwise_predictor(c, channelwise<interp::pchip<Real>>{}, o));
+}
+inline constexpr std::size_t channelwise_candidate_count = 3;
+
+/// The candidates across markers over `c` (pattern, rigid body, PCA), marker 0 the one to fill.
+template <class Real>
+auto across_marker_candidates(const clip<Real>& c) {
+  std::vector<bool> first_only(static_cast<std::size_t>(c.markers()), false);
+  first_only[0] = true;
+  return std::make_tuple(pattern_predictor(c, pattern{}), rigid_predictor(c, rigid_body{}), pca_predictor(c, pca{}, first_only));
 }
 
 /// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
@@ -90,11 +97,11 @@ std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap
   return out;
 }
 
-/// Calls `fn(k, predictor)` for every candidate of the tuple.
+/// Calls `fn(k, predictor)` for every candidate of the tuple, k counting from `first`.
 template <class Tuple, class Fn>
-void for_each_candidate(Tuple& predictors, Fn&& fn) {
+void for_each_candidate(Tuple& predictors, std::size_t first, Fn&& fn) {
   std::apply([&](auto&... p) {
-    std::size_t k = 0;
+    std::size_t k = first;
     (fn(k++, p), ...);
   }, predictors);
 }
@@ -145,37 +152,44 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         for (index_type j = 1; j < local.markers(); ++j)
           if (!detail::valid_over(local, j, real_rows.lo, real_rows.hi)) co_missing.push_back(j);
         const auto windows = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps);
-        // Every candidate rebuilds each trial gap (cut on its own, then put back), and is
-        // scored there.
+        // Every candidate rebuilds each trial gap and is scored there. The channel-wise ones
+        // see one trial cut at a time (their knots are the marker's own samples around it);
+        // the ones across markers see every trial cut at once, so that each builds its model
+        // once (PCA learns from none of the trial rows).
         fill_options o = options;
         o.markers.clear();
         std::array<double, candidates> score{};
         std::array<std::optional<std::vector<point>>, candidates> fill{};
+        const auto score_on = [&](const clip<Real>& trial, std::size_t k, auto& predict, const gap& w) {
+          if (!std::isfinite(score[k])) return;
+          const auto p = predict(0, w, detail::prediction_rows(w, trial.frames()));
+          if (!p) {
+            score[k] = std::numeric_limits<double>::infinity();
+            return;
+          }
+          const auto values = detail::blended(trial, 0, w, detail::prediction_rows(w, trial.frames()), p->positions);
+          double error = 0;
+          for (index_type r = w.begin; r < w.end; ++r)
+            error += double((values[static_cast<std::size_t>(r - w.begin)] - original.position(r, 0)).norm());
+          error /= double(w.size());
+          score[k] += error * error;
+        };
         for (const gap& w : windows) {
-          for (index_type r = w.begin; r < w.end; ++r) {
-            local.set_gap(r, 0);
-            for (const index_type j : co_missing) local.set_gap(r, j);
-          }
-          const auto span = detail::prediction_rows(w, local.frames());
-          auto trial_predictors = detail::auto_predictors(local, o);
-          detail::for_each_candidate(trial_predictors, [&](std::size_t k, auto& predict) {
-            if (!std::isfinite(score[k])) return;
-            const auto p = predict(0, w, span);
-            if (!p) {
-              score[k] = std::numeric_limits<double>::infinity();
-              return;
+          for (index_type r = w.begin; r < w.end; ++r) local.set_gap(r, 0);
+          auto trial_predictors = detail::channelwise_candidates(local, o);
+          detail::for_each_candidate(trial_predictors, 0, [&](std::size_t k, auto& predict) { score_on(local, k, predict, w); });
+          for (index_type r = w.begin; r < w.end; ++r) local.set_position(r, 0, original.position(r, 0));
+        }
+        if (!windows.empty()) {
+          for (const gap& w : windows)
+            for (index_type r = w.begin; r < w.end; ++r) {
+              local.set_gap(r, 0);
+              for (const index_type j : co_missing) local.set_gap(r, j);
             }
-            const auto values = detail::blended(local, 0, w, span, p->positions);
-            double error = 0;
-            for (index_type r = w.begin; r < w.end; ++r)
-              error += double((values[static_cast<std::size_t>(r - w.begin)] - original.position(r, 0)).norm());
-            error /= double(w.size());
-            score[k] += error * error;
-          });
-          for (index_type r = w.begin; r < w.end; ++r) {
-            local.set_position(r, 0, original.position(r, 0));
-            for (const index_type j : co_missing) local.set_position(r, j, original.position(r, j));
-          }
+          auto trial_predictors = detail::across_marker_candidates(local);
+          for (const gap& w : windows)
+            detail::for_each_candidate(trial_predictors, detail::channelwise_candidate_count,
+                                       [&](std::size_t k, auto& predict) { score_on(local, k, predict, w); });
         }
         // The real gap, on the rows as they were (PCA learns from every frame again), by the
         // best candidates in turn until `combine` have filled it; without trials, the first
@@ -192,16 +206,19 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         }
         const std::size_t wanted = windows.empty() ? 1 : static_cast<std::size_t>(method.combine);
         std::vector<std::size_t> order;
-        auto predictors = detail::auto_predictors(original, o);
+        auto channelwise = detail::channelwise_candidates(original, o);
+        auto across = detail::across_marker_candidates(original);
         for (const std::size_t k : ranked) {
           if (order.size() >= wanted) break;
-          detail::for_each_candidate(predictors, [&](std::size_t j, auto& predict) {
+          const auto try_real = [&](std::size_t j, auto& predict) {
             if (j != k) return;
             if (const auto p = predict(0, real, real_rows)) {
               fill[k] = detail::blended(original, 0, real, real_rows, p->positions);
               order.push_back(k);
             }
-          });
+          };
+          detail::for_each_candidate(channelwise, 0, try_real);
+          detail::for_each_candidate(across, detail::channelwise_candidate_count, try_real);
         }
         if (order.empty()) return std::nullopt;
         std::vector<double> weight;
