@@ -33,11 +33,18 @@ namespace detail {
 #endif
 }
 
+/// Builds the message and fails; out of line, so that a check costs its callers one compare
+/// and a call they never take (and stays small enough to inline).
+template <class MessageBuilder>
+[[noreturn]] [[gnu::cold]] [[gnu::noinline]] void fail_with(MessageBuilder& build_message) {
+  fail(build_message());
+}
+
 /// Checks a precondition; the message is only built when the check fails.
 template <class MessageBuilder>
 inline void expects(bool condition, MessageBuilder&& build_message) {
   if (!condition) [[unlikely]]
-    fail(build_message());
+    fail_with(build_message);
 }
 
 } // namespace detail

@@ -56,7 +56,8 @@ struct pca_frame {
   Eigen::MatrixXd centred;   ///< frames × 3M
   Eigen::MatrixXd mean_path; ///< frames × 3 (zero when no marker is complete)
   Eigen::MatrixXd distance;  ///< M × M mean distances from the markers to fill (NaN when never valid together or not asked)
-  std::vector<std::vector<bool>> missing; ///< [marker][row]
+  std::vector<std::vector<unsigned char>> missing; ///< [marker][row], 1 where missing
+  std::vector<bool> gapped;                        ///< [marker]: missing anywhere
 };
 
 template <class Real>
@@ -65,13 +66,20 @@ pca_frame make_pca_frame(const clip<Real>& raw, const std::vector<bool>& to_fill
   pca_frame f;
   f.centred = raw.data().template cast<double>();
   f.mean_path = Eigen::MatrixXd::Zero(n, 3);
-  f.missing.assign(static_cast<std::size_t>(markers), std::vector<bool>(static_cast<std::size_t>(n), false));
+  f.missing.assign(static_cast<std::size_t>(markers), std::vector<unsigned char>(static_cast<std::size_t>(n), 0));
+  f.gapped.assign(static_cast<std::size_t>(markers), false);
   index_type complete = 0;
   for (index_type m = 0; m < markers; ++m) {
-    bool whole = true;
-    for (index_type r = 0; r < n; ++r)
-      if (raw.is_gap(r, m)) f.missing[static_cast<std::size_t>(m)][static_cast<std::size_t>(r)] = true, whole = false;
-    if (whole) {
+    const double *x = f.centred.col(3 * m).data(), *y = f.centred.col(3 * m + 1).data(), *z = f.centred.col(3 * m + 2).data();
+    auto& miss = f.missing[static_cast<std::size_t>(m)];
+    unsigned char any = 0;
+    for (index_type r = 0; r < n; ++r) {
+      const unsigned char gap = std::isnan(x[r]) | std::isnan(y[r]) | std::isnan(z[r]);
+      miss[static_cast<std::size_t>(r)] = gap;
+      any |= gap;
+    }
+    f.gapped[static_cast<std::size_t>(m)] = any != 0;
+    if (!any) {
       f.mean_path += f.centred.middleCols(3 * m, 3);
       ++complete;
     }
@@ -81,18 +89,25 @@ pca_frame make_pca_frame(const clip<Real>& raw, const std::vector<bool>& to_fill
   // Mean distances over at most ~500 evenly spaced rows (as the authors' code samples them).
   const index_type step = std::max<index_type>(1, n / 500);
   f.distance = Eigen::MatrixXd::Constant(markers, markers, std::nan(""));
-  for (index_type a = 0; a < markers; ++a)
+  for (index_type a = 0; a < markers; ++a) {
+    if (!to_fill[std::size_t(a)]) continue;
+    const auto& miss_a = f.missing[std::size_t(a)];
+    const double *ax = f.centred.col(3 * a).data(), *ay = f.centred.col(3 * a + 1).data(), *az = f.centred.col(3 * a + 2).data();
     for (index_type b = 0; b < markers; ++b) {
-      if (!to_fill[std::size_t(a)] || (to_fill[std::size_t(b)] && b < a)) continue;
+      if (to_fill[std::size_t(b)] && b < a) continue;
+      const auto& miss_b = f.missing[std::size_t(b)];
+      const double *bx = f.centred.col(3 * b).data(), *by = f.centred.col(3 * b + 1).data(), *bz = f.centred.col(3 * b + 2).data();
       double sum = 0;
       index_type count = 0;
       for (index_type r = 0; r < n; r += step)
-        if (!f.missing[std::size_t(a)][std::size_t(r)] && !f.missing[std::size_t(b)][std::size_t(r)]) {
-          sum += (f.centred.block(r, 3 * a, 1, 3) - f.centred.block(r, 3 * b, 1, 3)).norm();
+        if (!miss_a[std::size_t(r)] && !miss_b[std::size_t(r)]) {
+          const double dx = ax[r] - bx[r], dy = ay[r] - by[r], dz = az[r] - bz[r];
+          sum += std::sqrt(dx * dx + dy * dy + dz * dz);
           ++count;
         }
       f.distance(a, b) = f.distance(b, a) = count > 0 ? sum / double(count) : std::nan("");
     }
+  }
   return f;
 }
 
@@ -114,8 +129,7 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
   for (index_type j = 0; j < markers; ++j) {
     if (j == i || !std::isfinite(f.distance(i, j))) continue;
     const auto& miss_j = f.missing[std::size_t(j)];
-    const bool gapped = std::find(miss_j.begin(), miss_j.end(), true) != miss_j.end();
-    if (gapped) {
+    if (f.gapped[std::size_t(j)]) {
       if (f.distance(i, j) > o.distal_threshold * mean_distance) continue;
       bool overlaps = false;
       for (index_type r = 0; r < n && !overlaps; ++r) overlaps = miss_i[std::size_t(r)] && miss_j[std::size_t(r)];
@@ -145,8 +159,12 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
   }
   const auto nc = static_cast<index_type>(complete.size());
   Eigen::MatrixXd data(nc, cols);
-  for (index_type r = 0; r < nc; ++r)
-    for (std::size_t k = 0; k < kept.size(); ++k) data.block(r, 3 * index_type(k), 1, 3) = f.centred.block(complete[std::size_t(r)], 3 * kept[k], 1, 3);
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    for (int a = 0; a < 3; ++a) {
+      const double* from = f.centred.col(3 * kept[k] + a).data();
+      double* to = data.col(3 * index_type(k) + a).data();
+      for (index_type r = 0; r < nc; ++r) to[r] = from[complete[std::size_t(r)]];
+    }
   const Eigen::RowVectorXd mean = data.colwise().mean();
   Eigen::RowVectorXd sd = ((data.rowwise() - mean).colwise().squaredNorm() / double(nc)).cwiseSqrt();
   for (index_type c = 0; c < cols; ++c)
