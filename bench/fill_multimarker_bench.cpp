@@ -74,6 +74,7 @@ BENCHMARK_CAPTURE(fill_clip, spline, gapless::fill::channelwise<gapless::interp:
 BENCHMARK_CAPTURE(fill_clip, pattern, gapless::fill::pattern{})->Name("fill_clip/41x1000_5pct/pattern")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(fill_clip, rigid, gapless::fill::rigid_body{})->Name("fill_clip/41x1000_5pct/rigid")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(fill_clip, pca, gapless::fill::pca{})->Name("fill_clip/41x1000_5pct/pca")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(fill_clip, affine, gapless::fill::affine{})->Name("fill_clip/41x1000_5pct/affine")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(fill_clip, automatic, gapless::fill::automatic{})
     ->Name("fill_clip/41x1000_5pct/auto")
     ->Unit(benchmark::kMillisecond)

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Gap filling across markers — pattern (Nexus), rigid body (Kabsch), PCA (Gløersen & Federolf
-// 2016), the automatic choice among them and the channel-wise fills — and the rigid fit they
+// 2016), affine combination, the automatic choice among them and the channel-wise fills — and the rigid fit they
 // stand on: exact on motions each method models, continuous
 // at the gap ends, declining (NaN, reported) what it cannot fill, never touching a valid
 // sample; and better than per-channel interpolation on long gaps in the real recordings.
 #include <doctest/doctest.h>
 
 #include <gapless/fill.hpp>
+#include <gapless/fill/affine.hpp>
 #include <gapless/fill/auto.hpp>
 #include <gapless/fill/pattern.hpp>
 #include <gapless/fill/pca.hpp>
@@ -217,6 +218,47 @@ TEST_CASE_TEMPLATE("PCA fill rebuilds correlated markers, meets the gap ends, de
                        doctest::Contains("0 < min_cumulative_sv <= 1"), gapless::invalid_argument);
 }
 
+TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar markers", Real, float, double) {
+  // A, B, C, D of the turning body and E, a fifth point of it; LOOSE wanders on its own.
+  const auto body = moving_body<Real>(500);
+  clip<Real> truth({"A", "B", "C", "D", "E", "LOOSE"}, body.frames(), {100.0, 1});
+  for (index_type r = 0; r < body.frames(); ++r) {
+    for (index_type m = 0; m < 4; ++m) truth.set_position(r, m, body.position(r, m));
+    // E = 0.5 A + 0.3 B − 0.4 C + 0.6 D (weights summing to 1): rigid with the body
+    truth.set_position(r, 4, Real(0.5) * body.position(r, 0) + Real(0.3) * body.position(r, 1) -
+                                 Real(0.4) * body.position(r, 2) + Real(0.6) * body.position(r, 3));
+    truth.set_position(r, 5, body.position(r, 4));
+  }
+  auto raw = truth;
+  cut(raw, 4, 150, 350); // 2 s
+  const auto exact = fill::fill_gaps(raw, fill::affine{.donors = {"A", "B", "C", "D"}, .ridge = 0});
+  CHECK(valid_samples_unchanged(raw, exact.filled));
+  CHECK(max_error(exact.filled, truth, 4, 150, 350) < 10 * tolerance<Real>());
+  REQUIRE(exact.report.gaps.size() == 1);
+  CHECK(exact.report.gaps[0].note == "donors A B C D");
+  // Automatic donors include LOOSE, which gets no weight; the default ridge costs little.
+  const auto automatic = fill::fill_gaps(raw, fill::affine{});
+  CHECK(valid_samples_unchanged(raw, automatic.filled));
+  CHECK(max_error(automatic.filled, truth, 4, 150, 350) < 0.5);
+  const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{});
+  CHECK(max_error(automatic.filled, truth, 4, 150, 350) < 0.01 * max_error(linear.filled, truth, 4, 150, 350));
+
+  // A given donor missing in the gap: declined, NaN, reported. Bad donors: errors naming them.
+  auto gappy = raw;
+  cut(gappy, 1, 200, 201);
+  const auto declined = fill::fill_gaps(gappy, fill::affine{.donors = {"A", "B", "C", "D"}});
+  for (const auto& g : declined.report.gaps)
+    if (g.marker == "E") CHECK(g.outcome == fill::gap_outcome::method_declined);
+  CHECK(declined.filled.is_gap(250, 4));
+  CHECK(valid_samples_unchanged(gappy, declined.filled));
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::affine{.donors = {"A", "Q"}}), doctest::Contains("donor \"Q\""),
+                       gapless::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::affine{.donors = {"A", "B", "A"}}),
+                       doctest::Contains("donor \"A\" is named twice"), gapless::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::affine{.donors = {}, .max_donors = 1}), doctest::Contains("max_donors = 1"),
+                       gapless::invalid_argument);
+}
+
 TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recording supports", Real, float, double) {
   const auto truth = moving_body<Real>(600);
   auto raw = truth;
@@ -267,7 +309,7 @@ TEST_CASE("multi-marker and auto fills beat linear interpolation on long gaps in
     CAPTURE(file);
     const auto truth = gapless::c3d::read(gapless::testing::real_data_dir() / file).points;
     std::mt19937 rng(7);
-    double linear = 0, rigid = 0, pca = 0, pattern = 0, automatic = 0;
+    double linear = 0, rigid = 0, pca = 0, pattern = 0, affine = 0, automatic = 0;
     int trials = 0;
     const index_type len = static_cast<index_type>(0.5 * truth.rate());
     for (int attempt = 0; attempt < 400 && trials < 6; ++attempt) {
@@ -290,15 +332,17 @@ TEST_CASE("multi-marker and auto fills beat linear interpolation on long gaps in
       rigid += error(fill::rigid_body{});
       pca += error(fill::pca{});
       pattern += error(fill::pattern{});
+      affine += error(fill::affine{});
       automatic += error(fill::automatic{});
       ++trials;
     }
     REQUIRE(trials == 6);
     MESSAGE(file << ": max error over 0.5 s gaps, mean of 6: linear " << linear / 6 << " mm, pattern " << pattern / 6
-                 << ", rigid " << rigid / 6 << ", pca " << pca / 6 << ", auto " << automatic / 6);
+                 << ", rigid " << rigid / 6 << ", pca " << pca / 6 << ", affine " << affine / 6 << ", auto " << automatic / 6);
     CHECK(rigid < 0.5 * linear);
     CHECK(pca < 0.5 * linear);
     CHECK(pattern < linear);
-    CHECK(automatic < 1.25 * std::min({rigid, pca, pattern}) + 0.05); // validated choice: near the best, or better
+    CHECK(affine < 0.5 * linear);
+    CHECK(automatic < 1.25 * std::min({rigid, pca, pattern, affine}) + 0.05); // validated choice: near the best, or better
   }
 }

@@ -25,19 +25,20 @@ inline std::vector<std::string> split_names(const std::string& list) {
   return out;
 }
 
-/// Calls `fn` with the method named `name` (`donors` for pattern and rigid).
+/// Calls `fn` with the method named `name` (`donors` for pattern, rigid and affine).
 template <class Fn>
 auto with_method(const std::string& name, const std::vector<std::string>& donors, Fn&& fn) {
   using namespace gapless::interp;
   using fill::channelwise;
-  if (!donors.empty() && name != "pattern" && name != "rigid")
-    throw usage_error("--donors applies to --method pattern or rigid, not " + name);
+  if (!donors.empty() && name != "pattern" && name != "rigid" && name != "affine")
+    throw usage_error("--donors applies to --method pattern, rigid or affine, not " + name);
   if (name == "pattern") {
     if (donors.size() > 1) throw usage_error("pattern fill takes one donor, got " + std::to_string(donors.size()));
     return fn(fill::pattern{.donor = donors.empty() ? std::string() : donors[0]});
   }
   if (name == "rigid") return fn(fill::rigid_body{.donors = donors});
   if (name == "pca") return fn(fill::pca{});
+  if (name == "affine") return fn(fill::affine{.donors = donors});
   if (name == "auto") return fn(fill::automatic{});
   if (name == "linear") return fn(channelwise<linear<double>>{});
   if (name == "pchip") return fn(channelwise<pchip<double>>{});

@@ -9,6 +9,7 @@
 // Usage: gapless-fill-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,B.c3d,...]
 //        [--methods auto,pca,...] [--csv]
 #include <gapless/fill.hpp>
+#include <gapless/fill/affine.hpp>
 #include <gapless/fill/auto.hpp>
 #include <gapless/fill/pattern.hpp>
 #include <gapless/fill/pca.hpp>
@@ -61,6 +62,7 @@ std::vector<method> methods() {
           make("pattern", fill::pattern{}),
           make("rigid", fill::rigid_body{}),
           make("pca", fill::pca{}),
+          make("affine", fill::affine{}),
           make("auto", fill::automatic{})};
 }
 

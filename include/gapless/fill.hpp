@@ -3,6 +3,7 @@
 /// \file
 /// gapless fill: gap filling of whole clips, channel by channel or across markers.
 
+#include "gapless/fill/affine.hpp"
 #include "gapless/fill/auto.hpp"
 #include "gapless/fill/bridge.hpp"
 #include "gapless/fill/channelwise.hpp"

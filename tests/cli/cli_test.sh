@@ -30,16 +30,18 @@ for method in linear pchip spline natural-spline akima makima catmull-rom quinti
     "'$gapless' fill --method $method '$work/raw.c3d' '$work/$method.c3d' >/dev/null &&
      '$gapless' info --json '$work/$method.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert sum(m[\"interior_gaps\"] for m in d[\"gap_report\"])==0, d'"
 done
-for method in pattern rigid pca auto; do
+for method in pattern rigid pca affine auto; do
   check "fill --method $method fills interior gaps and changes no valid sample" bash -c \
     "'$gapless' fill --method $method --list '$work/raw.c3d' '$work/$method.c3d' | grep -q '^  filled ' &&
      '$gapless' info --json '$work/$method.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert sum(m[\"missing_frames\"] for m in d[\"gap_report\"]) < 1128, d'"
 done
 check "fill --method rigid --donors uses the named donors" bash -c \
   "'$gapless' fill --method rigid --donors RFIN,RWRA,RWRB --markers RIDX3 --list '$work/raw.c3d' '$work/rigid-donors.c3d' | grep -q 'RIDX3'"
+check "fill --method affine --donors uses the named donors" bash -c \
+  "'$gapless' fill --method affine --donors RFIN,RWRA,RWRB,RHAND --markers RIDX3 --list '$work/raw.c3d' '$work/affine-donors.c3d' | grep -q 'affine (given donors)'"
 fails_with "fill --donors names an unknown marker" 'donor "NOPE" is not a marker' \
   "$gapless" fill --method pattern --donors NOPE "$work/raw.c3d" "$work/nope.c3d"
-fails_with "fill --donors with a channel-wise method is refused" '--donors applies to --method pattern or rigid' \
+fails_with "fill --donors with a channel-wise method is refused" '--donors applies to --method pattern, rigid or affine' \
   "$gapless" fill --method spline --donors RFIN "$work/raw.c3d" "$work/nope.c3d"
 fails_with "fill --method rigid with two donors is refused" 'a rigid body needs at least 3' \
   "$gapless" fill --method rigid --donors RFIN,RWRA "$work/raw.c3d" "$work/nope.c3d"

@@ -5,6 +5,7 @@
 /// to one.
 
 #include <algorithm>
+#include <cmath>
 #include <concepts>
 #include <optional>
 #include <utility>
@@ -18,10 +19,17 @@ namespace gapless {
 /// at every `step`-th row; nullopt when they are never valid together there.
 template <std::floating_point Real>
 std::optional<double> mean_distance(const clip<Real>& c, index_type a, index_type b, index_type step = 1) {
+  const auto ax = c.channel_span(a, axis::x), ay = c.channel_span(a, axis::y), az = c.channel_span(a, axis::z);
+  const auto bx = c.channel_span(b, axis::x), by = c.channel_span(b, axis::y), bz = c.channel_span(b, axis::z);
   double sum = 0;
   index_type n = 0;
-  for (index_type r = 0; r < c.frames(); r += std::max<index_type>(step, 1))
-    if (!c.is_gap(r, a) && !c.is_gap(r, b)) sum += double((c.position(r, a) - c.position(r, b)).norm()), ++n;
+  for (std::size_t r = 0; r < ax.size(); r += static_cast<std::size_t>(std::max<index_type>(step, 1))) {
+    const double dx = double(ax[r] - bx[r]), dy = double(ay[r] - by[r]), dz = double(az[r] - bz[r]);
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (std::isnan(d)) continue; // either marker missing
+    sum += d;
+    ++n;
+  }
   if (n == 0) return std::nullopt;
   return sum / double(n);
 }

@@ -20,6 +20,7 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/distance.hpp"
+#include "gapless/fill/affine.hpp"
 #include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
 #include "gapless/fill/pattern.hpp"
@@ -51,7 +52,7 @@ struct automatic {
 
 namespace detail {
 
-inline constexpr std::array<const char*, 6> auto_candidate_names{"spline", "akima", "pchip", "pattern", "rigid", "pca"};
+inline constexpr std::array<const char*, 7> auto_candidate_names{"spline", "akima", "pchip", "pattern", "rigid", "pca", "affine"};
 
 /// The channel-wise candidates' predictors over `c` (spline, Akima, pchip): they see only the
 /// marker to fill.
@@ -68,15 +69,16 @@ template <class Real>
 auto across_marker_candidates(const clip<Real>& c) {
   std::vector<bool> first_only(static_cast<std::size_t>(c.markers()), false);
   first_only[0] = true;
-  return std::make_tuple(pattern_predictor(c, pattern{}), rigid_predictor(c, rigid_body{}), pca_predictor(c, pca{}, first_only));
+  return std::make_tuple(pattern_predictor(c, pattern{}), rigid_predictor(c, rigid_body{}), pca_predictor(c, pca{}, first_only),
+                         affine_predictor(c, affine{}));
 }
 
 /// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
 /// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first.
 template <class Real>
-std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi,
-                                    index_type count) {
-  const index_type length = avoid.size(), apart = 2;
+std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type length, index_type lo,
+                                    index_type hi, index_type count) {
+  const index_type apart = 2;
   std::vector<gap> out;
   const auto clear_of = [&](index_type b, const gap& w) { return b + length + apart <= w.begin || w.end + apart <= b; };
   const auto usable = [&](index_type b) {
@@ -151,7 +153,7 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         std::vector<index_type> co_missing; // missing anywhere over the real gap and its boundary rows
         for (index_type j = 1; j < local.markers(); ++j)
           if (!detail::valid_over(local, j, real_rows.lo, real_rows.hi)) co_missing.push_back(j);
-        const auto windows = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps);
+        const auto windows = detail::validation_windows(local, 0, real, real.size(), 0, local.frames(), method.validation_gaps);
         // Every candidate rebuilds each trial gap and is scored there. The channel-wise ones
         // see one trial cut at a time (their knots are the marker's own samples around it);
         // the ones across markers see every trial cut at once, so that each builds its model
@@ -196,7 +198,7 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         // of rigid body, PCA, pattern and spline that fills it.
         std::vector<std::size_t> ranked;
         if (windows.empty()) {
-          for (const char* name : {"rigid", "pca", "pattern", "spline"})
+          for (const char* name : {"affine", "rigid", "pca", "pattern", "spline"})
             for (std::size_t k = 0; k < candidates; ++k)
               if (detail::auto_candidate_names[k] == std::string(name)) ranked.push_back(k);
         } else {

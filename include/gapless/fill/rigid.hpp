@@ -110,11 +110,7 @@ auto rigid_predictor(const clip<Real>& raw, const rigid_body& method) {
   gapless::detail::expects(given.empty() || given.size() >= 3, [&] {
     return "rigid-body fill: " + std::to_string(given.size()) + " donors given; a rigid body needs at least 3";
   });
-  for (std::size_t i = 0; i < given.size(); ++i)
-    for (std::size_t j = i + 1; j < given.size(); ++j)
-      gapless::detail::expects(given[i] != given[j], [&] {
-        return "rigid-body fill: donor \"" + method.donors[i] + "\" is named twice";
-      });
+  expect_distinct(method.donors, "rigid-body fill");
   gapless::detail::expects(given.size() > 0 || method.max_donors >= 3, [&] {
     return "rigid-body fill: max_donors = " + std::to_string(method.max_donors) + "; a rigid body needs at least 3";
   });

@@ -175,6 +175,15 @@ std::vector<index_type> marker_indices(const clip<Real>& c, const std::vector<st
   return out;
 }
 
+/// Throws naming the first donor that `names` lists twice.
+inline void expect_distinct(const std::vector<std::string>& names, const char* what) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t j = i + 1; j < names.size(); ++j)
+      gapless::detail::expects(names[i] != names[j], [&] {
+        return std::string(what) + ": donor \"" + names[i] + "\" is named twice";
+      });
+}
+
 /// Context rows the automatic donor choices look at on each side of a gap: as long as the
 /// gap, at least 20 and at most 200.
 inline index_type context_rows(const gap& g) { return std::clamp<index_type>(g.size(), 20, 200); }
