@@ -243,6 +243,18 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
   const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{});
   CHECK(max_error(automatic.filled, truth, 4, 150, 350) < 0.01 * max_error(linear.filled, truth, 4, 150, 350));
 
+  // A nearby donor seen only next to the gap would leave too few training rows: passed over.
+  clip<Real> sparse({"A", "B", "C", "D", "E", "LOOSE", "SPARSE"}, raw.frames(), {100.0, 1});
+  for (index_type r = 0; r < raw.frames(); ++r) {
+    for (index_type m = 0; m < 6; ++m) sparse.set_position(r, m, raw.position(r, m));
+    if (r >= 145 && r < 355) sparse.set_position(r, 6, Real(0.5) * (truth.position(r, 4) + truth.position(r, 0)));
+    else sparse.set_gap(r, 6);
+  }
+  const auto passed_over = fill::fill_gaps(sparse, fill::affine{}, {.markers = {"E"}});
+  REQUIRE(passed_over.report.filled_gaps() == 1);
+  CHECK(passed_over.report.gaps[0].note.find("SPARSE") == std::string::npos);
+  CHECK(max_error(passed_over.filled, truth, 4, 150, 350) < 0.5);
+
   // A given donor missing in the gap: declined, NaN, reported. Bad donors: errors naming them.
   auto gappy = raw;
   cut(gappy, 1, 200, 201);

@@ -30,7 +30,8 @@ namespace gapless::fill {
 /// valid, with a ridge term for nearly coplanar donors.
 struct affine {
   /// The donors by name; empty: for every gap, the `max_donors` markers nearest to the missing
-  /// one (mean distance over the clip) that are valid over the gap and its boundary rows.
+  /// one (mean distance over the clip) that are valid over the gap and its boundary rows,
+  /// passing over any that would cost more than 30 % of the training rows left.
   std::vector<std::string> donors;
   index_type max_donors = 15;
   /// Training rows on each side of the gap: clamp(`context_gaps` × the gap's length,
@@ -67,35 +68,43 @@ auto affine_predictor(const clip<Real>& raw, const affine& method) {
   };
   auto cache = std::make_shared<state>();
   return [&raw, method, given, cache](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
+    const index_type context =
+        std::clamp<index_type>(method.context_gaps * g.size(), method.min_context_rows, method.max_context_rows);
+    const index_type lo = std::max<index_type>(0, g.begin - context), hi = std::min<index_type>(raw.frames(), g.end + context);
+    std::vector<index_type> train; // rows where the marker and every donor are valid
+    for (index_type r = lo; r < hi; ++r)
+      if ((r < g.begin || r >= g.end) && !raw.is_gap(r, m)) train.push_back(r);
+    const auto keep_valid = [&](index_type d) {
+      std::vector<index_type> kept;
+      for (const index_type r : train)
+        if (!raw.is_gap(r, d)) kept.push_back(r);
+      return kept;
+    };
     std::vector<index_type> donors;
     if (!given.empty()) {
       for (const index_type d : given)
         if (d != m) {
           if (!valid_over(raw, d, rows.lo, rows.hi)) return std::nullopt; // a given donor is missing too
           donors.push_back(d);
+          train = keep_valid(d);
         }
     } else {
       if (cache->marker != m) {
         cache->marker = m;
         cache->nearest = nearest_markers(raw, m, std::max<index_type>(1, raw.frames() / 500));
       }
+      // Nearest first; a donor that would cost more than 30 % of the training rows is passed over.
       for (const index_type d : cache->nearest) {
         if (static_cast<index_type>(donors.size()) >= method.max_donors) break;
-        if (valid_over(raw, d, rows.lo, rows.hi)) donors.push_back(d);
+        if (!valid_over(raw, d, rows.lo, rows.hi)) continue;
+        auto kept = keep_valid(d);
+        if (10 * kept.size() < 7 * train.size()) continue;
+        donors.push_back(d);
+        train = std::move(kept);
       }
     }
     if (donors.size() < 2) return std::nullopt;
-    const index_type context =
-        std::clamp<index_type>(method.context_gaps * g.size(), method.min_context_rows, method.max_context_rows);
-    const index_type lo = std::max<index_type>(0, g.begin - context), hi = std::min<index_type>(raw.frames(), g.end + context);
     const auto k = static_cast<index_type>(donors.size()) - 1;
-    std::vector<index_type> train; // rows where the marker and every donor are valid
-    for (index_type r = lo; r < hi; ++r) {
-      if ((r >= g.begin && r < g.end) || raw.is_gap(r, m)) continue;
-      bool ok = true;
-      for (const index_type d : donors) ok = ok && !raw.is_gap(r, d);
-      if (ok) train.push_back(r);
-    }
     const auto n = static_cast<index_type>(train.size());
     if (n < std::max<index_type>(k + 1, 10)) return std::nullopt;
     // Least squares over x, y and z stacked: (F − D₀) ≈ Σᵢ wᵢ·(Dᵢ − D₀).
