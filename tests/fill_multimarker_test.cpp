@@ -16,6 +16,7 @@
 #include <gapless/interp/linear.hpp>
 
 #include "c3d/c3d.hpp"
+#include "golden/fill_affine_golden.hpp"
 #include "test_support.hpp"
 
 #include <Eigen/Geometry>
@@ -269,6 +270,33 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
                        doctest::Contains("donor \"A\" is named twice"), gapless::invalid_argument);
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::affine{.donors = {}, .max_donors = 1}), doctest::Contains("max_donors = 1"),
                        gapless::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("affine fill matches an independent NumPy least-squares fill", Real, float, double) {
+  namespace golden = gapless::golden::fill_affine;
+  // The clip of tests/golden/generate_fill_affine.py: five markers moving non-rigidly.
+  clip<Real> c({"M0", "M1", "M2", "M3", "M4"}, golden::frames, {100.0, 1});
+  for (index_type r = 0; r < golden::frames; ++r) {
+    const double t = double(r) / 100.0;
+    for (index_type j = 0; j < 5; ++j) {
+      const double jd = double(j);
+      c.set_position(r, j,
+                     vec3<double>(100 * jd + 50 * std::sin(1.3 * t + jd) + 10 * std::cos(2.1 * t * (jd + 1)),
+                                  30 * jd + 40 * std::cos(0.9 * t + 0.5 * jd) + 5 * std::sin(3.3 * t),
+                                  1000 + 20 * jd + 25 * std::sin(0.7 * t + 0.3 * jd) * std::cos(1.1 * t))
+                         .cast<Real>());
+    }
+  }
+  cut(c, 0, golden::gap_begin, golden::gap_end);
+  const auto filled = fill::fill_gaps(c, fill::affine{.donors = {"M1", "M2", "M3", "M4"}});
+  CHECK(valid_samples_unchanged(c, filled.filled));
+  const double tol = std::is_same_v<Real, float> ? 0.005 : 1e-8;
+  double worst = 0;
+  for (index_type r = golden::gap_begin; r < golden::gap_end; ++r)
+    for (int a = 0; a < 3; ++a)
+      worst = std::max(worst, std::abs(double(filled.filled.position(r, 0)[a]) -
+                                       golden::filled[3 * (r - golden::gap_begin) + a]));
+  CHECK(worst < tol);
 }
 
 TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recording supports", Real, float, double) {
