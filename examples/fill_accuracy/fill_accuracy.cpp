@@ -133,7 +133,7 @@ int run(int argc, char** argv) {
   for (auto& m : methods())
     if (chosen.empty() || std::find(chosen.begin(), chosen.end(), m.name) != chosen.end()) all.push_back(std::move(m));
   if (all.empty()) {
-    std::cerr << "--methods names none of linear, pchip, spline, akima, makima, quintic, pattern, rigid, pca, auto\n";
+    std::cerr << "--methods names none of linear, pchip, spline, akima, makima, quintic, pattern, rigid, pca, affine, auto\n";
     return 2;
   }
   // error[setting][length][method] summed over trials, and the count

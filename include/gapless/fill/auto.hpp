@@ -34,7 +34,7 @@
 namespace gapless::fill {
 
 /// The automatic method. Candidates: not-a-knot spline, Akima, pchip (channel-wise), pattern,
-/// rigid body and PCA (each with its defaults).
+/// rigid body, PCA and affine combination (each with its defaults).
 struct automatic {
   /// Artificial gaps per real gap on which the candidates are scored.
   index_type validation_gaps = 4;
