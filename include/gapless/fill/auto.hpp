@@ -30,6 +30,7 @@
 #include "gapless/interp/akima.hpp"
 #include "gapless/interp/cubic_spline.hpp"
 #include "gapless/interp/pchip.hpp"
+#include "gapless/interp/quintic_spline.hpp"
 
 namespace gapless::fill {
 
@@ -52,17 +53,27 @@ struct automatic {
 
 namespace detail {
 
-inline constexpr std::array<const char*, 7> auto_candidate_names{"spline", "akima", "pchip", "pattern", "rigid", "pca", "affine"};
+inline constexpr std::array<const char*, 8> auto_candidate_names{"spline", "akima", "pchip", "quintic", "pattern", "rigid", "pca", "affine"};
 
-/// The channel-wise candidates' predictors over `c` (spline, Akima, pchip): they see only the
-/// marker to fill.
+/// The quintic spline through 16 valid knots on each side of the gap instead of 48: a knot's
+/// influence decays by ≈ 0.43 per knot, so farther ones move the fill by less than 1e-5 of
+/// the data (see `quintic_spline::support_radius`), at a third of the cost.
+template <class Real>
+struct near_quintic : interp::quintic_spline<Real> {
+  using interp::quintic_spline<Real>::quintic_spline;
+  static constexpr std::size_t support_radius = 16;
+};
+
+/// The channel-wise candidates' predictors over `c` (spline, Akima, pchip, quintic): they see
+/// only the marker to fill.
 template <class Real>
 auto channelwise_candidates(const clip<Real>& c, const fill_options& o) {
   return std::make_tuple(channelwise_predictor(c, channelwise<interp::cubic_spline<Real>>{}, o),
                          channelwise_predictor(c, channelwise<interp::akima<Real>>{}, o),
-                         channelwise_predictor(c, channelwise<interp::pchip<Real>>{}, o));
+                         channelwise_predictor(c, channelwise<interp::pchip<Real>>{}, o),
+                         channelwise_predictor(c, channelwise<near_quintic<Real>>{}, o));
 }
-inline constexpr std::size_t channelwise_candidate_count = 3;
+inline constexpr std::size_t channelwise_candidate_count = 4;
 
 /// The candidates across markers over `c` (pattern, rigid body, PCA), marker 0 the one to fill.
 template <class Real>
