@@ -34,8 +34,8 @@
 
 namespace gapless::fill {
 
-/// The automatic method. Candidates: not-a-knot spline, Akima, pchip (channel-wise), pattern,
-/// rigid body, PCA and affine combination (each with its defaults).
+/// The automatic method. Candidates: not-a-knot spline, Akima, pchip, quintic spline
+/// (channel-wise), pattern, rigid body, PCA and affine combination (each with its defaults).
 struct automatic {
   /// Artificial gaps per real gap on which the candidates are scored.
   index_type validation_gaps = 4;
@@ -75,7 +75,8 @@ auto channelwise_candidates(const clip<Real>& c, const fill_options& o) {
 }
 inline constexpr std::size_t channelwise_candidate_count = 4;
 
-/// The candidates across markers over `c` (pattern, rigid body, PCA), marker 0 the one to fill.
+/// The candidates across markers over `c` (pattern, rigid body, PCA, affine), marker 0 the one
+/// to fill.
 template <class Real>
 auto across_marker_candidates(const clip<Real>& c) {
   std::vector<bool> first_only(static_cast<std::size_t>(c.markers()), false);
@@ -87,9 +88,9 @@ auto across_marker_candidates(const clip<Real>& c) {
 /// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
 /// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first.
 template <class Real>
-std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type length, index_type lo,
-                                    index_type hi, index_type count) {
-  const index_type apart = 2;
+std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi,
+                                    index_type count) {
+  const index_type length = avoid.size(), apart = 2;
   std::vector<gap> out;
   const auto clear_of = [&](index_type b, const gap& w) { return b + length + apart <= w.begin || w.end + apart <= b; };
   const auto usable = [&](index_type b) {
@@ -127,8 +128,8 @@ void for_each_candidate(Tuple& predictors, std::size_t first, Fn&& fn) {
 /// every marker that is missing during the real gap, so each candidate faces the same missing
 /// donors), each candidate rebuilds them, and the candidates are ranked by their mean squared
 /// 3-D error there; the gap gets the mean of the `combine` best candidates' fills weighted by
-/// 1 / that error. With no room for an artificial gap, the first of rigid body, PCA, pattern
-/// and spline that fills the gap is used. The report's note names the candidates used and
+/// 1 / that error. With no room for an artificial gap, the first of affine, rigid body, PCA,
+/// pattern and spline that fills the gap is used. The report's note names the candidates used and
 /// their weights.
 template <std::floating_point Real>
 fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, const fill_options& options = {}) {
@@ -164,7 +165,7 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         std::vector<index_type> co_missing; // missing anywhere over the real gap and its boundary rows
         for (index_type j = 1; j < local.markers(); ++j)
           if (!detail::valid_over(local, j, real_rows.lo, real_rows.hi)) co_missing.push_back(j);
-        const auto windows = detail::validation_windows(local, 0, real, real.size(), 0, local.frames(), method.validation_gaps);
+        const auto windows = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps);
         // Every candidate rebuilds each trial gap and is scored there. The channel-wise ones
         // see one trial cut at a time (their knots are the marker's own samples around it);
         // the ones across markers see every trial cut at once, so that each builds its model
@@ -206,7 +207,7 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         }
         // The real gap, on the rows as they were (PCA learns from every frame again), by the
         // best candidates in turn until `combine` have filled it; without trials, the first
-        // of rigid body, PCA, pattern and spline that fills it.
+        // of affine, rigid body, PCA, pattern and spline that fills it.
         std::vector<std::size_t> ranked;
         if (windows.empty()) {
           for (const char* name : {"affine", "rigid", "pca", "pattern", "spline"})
