@@ -174,6 +174,7 @@ int run(int argc, char** argv) {
             cut.set_gap(r, tr.marker);
             if (setting == 1) cut.set_gap(r, tr.neighbour);
           }
+          error[setting][seconds_long]["trials"].second += 1;
           fill::fill_options o;
           o.markers = {c.marker_name(tr.marker)};
           if (setting == 1) o.markers.push_back(c.marker_name(tr.neighbour));
@@ -225,7 +226,7 @@ int run(int argc, char** argv) {
       std::cout << '\n';
     }
     std::cout << "trials   ";
-    for (const double l : lengths) std::cout << std::right << std::setw(10) << error[setting][l][all.front().name].second;
+    for (const double l : lengths) std::cout << std::right << std::setw(10) << error[setting][l]["trials"].second;
     std::cout << '\n';
   }
   if (csv)

@@ -176,22 +176,23 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         std::array<std::optional<std::vector<point>>, candidates> fill{};
         const auto score_on = [&](const clip<Real>& trial, std::size_t k, auto& predict, const gap& w) {
           if (!std::isfinite(score[k])) return;
-          const auto p = predict(0, w, detail::prediction_rows(w, trial.frames()));
+          const auto span = detail::prediction_rows(w, trial.frames());
+          const auto p = predict(0, w, span);
           if (!p) {
             score[k] = std::numeric_limits<double>::infinity();
             return;
           }
-          const auto values = detail::blended(trial, 0, w, detail::prediction_rows(w, trial.frames()), p->positions);
+          const auto values = detail::blended(trial, 0, w, span, p->positions);
           double error = 0;
           for (index_type r = w.begin; r < w.end; ++r)
             error += double((values[static_cast<std::size_t>(r - w.begin)] - original.position(r, 0)).norm());
           error /= double(w.size());
           score[k] += error * error;
         };
+        auto channelwise_trials = detail::channelwise_candidates(local, o); // they read `local` as it is at each call
         for (const gap& w : windows) {
           for (index_type r = w.begin; r < w.end; ++r) local.set_gap(r, 0);
-          auto trial_predictors = detail::channelwise_candidates(local, o);
-          detail::for_each_candidate(trial_predictors, 0, [&](std::size_t k, auto& predict) { score_on(local, k, predict, w); });
+          detail::for_each_candidate(channelwise_trials, 0, [&](std::size_t k, auto& predict) { score_on(local, k, predict, w); });
           for (index_type r = w.begin; r < w.end; ++r) local.set_position(r, 0, original.position(r, 0));
         }
         if (!windows.empty()) {
