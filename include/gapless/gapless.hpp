@@ -9,3 +9,4 @@
 #include "gapless/geometry.hpp"
 #include "gapless/fill.hpp"
 #include "gapless/filter.hpp"
+#include "gapless/splice.hpp"

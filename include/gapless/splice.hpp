@@ -1,0 +1,12 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// gapless splice: signs into sentences — sign boundaries, trimming, alignment, duration
+/// models, transition policies and `concatenate`.
+
+#include "gapless/splice/align.hpp"
+#include "gapless/splice/boundaries.hpp"
+#include "gapless/splice/concatenate.hpp"
+#include "gapless/splice/duration.hpp"
+#include "gapless/splice/motion.hpp"
+#include "gapless/splice/transition.hpp"

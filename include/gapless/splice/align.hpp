@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Aligning a sign to the one before it: the signer stands a little elsewhere in every take.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <concepts>
+#include <string>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/core/error.hpp"
+#include "gapless/geometry/frame.hpp"
+#include "gapless/geometry/rigid.hpp"
+#include "gapless/splice/motion.hpp"
+
+namespace gapless::splice {
+
+struct align_options {
+  /// Markers that carry the body, not the hands; empty = `trunk_markers`' rule.
+  std::vector<std::string> trunk;
+  /// Also turn the next sign about the vertical axis (through its trunk centroid) so that its
+  /// trunk faces as the previous one does.
+  bool rotate_about_vertical = false;
+  /// Rows at each side of the junction whose trunk positions are averaged.
+  index_type frames = 10;
+  int vertical_axis = 2; ///< 0, 1, 2 = x, y, z
+};
+
+namespace detail {
+
+/// Mean position of each trunk marker over rows [begin, end) (NaN rows skipped): 3 × markers.
+template <std::floating_point Real>
+Eigen::Matrix3Xd mean_positions(const clip<Real>& c, const std::vector<index_type>& markers, index_type begin,
+                                index_type end) {
+  Eigen::Matrix3Xd out(3, static_cast<index_type>(markers.size()));
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (index_type r = begin; r < end; ++r) {
+      const Eigen::Vector3d p = c.position(r, markers[i]).template cast<double>();
+      if (p.allFinite()) sum += p, ++count;
+    }
+    out.col(static_cast<index_type>(i)) = count ? Eigen::Vector3d(sum / count) : Eigen::Vector3d::Constant(std::nan(""));
+  }
+  return out;
+}
+
+} // namespace detail
+
+/// The rigid transform that carries `next` onto `previous` at their junction: its trunk
+/// markers' centroid over the first `frames` rows of the next sign goes to the centroid over
+/// the last `frames` rows of the previous sign, turned about the vertical when asked (the
+/// angle of the 2-D Kabsch fit of the trunk markers' horizontal positions). Trunk markers
+/// are chosen in `previous` and found by name in `next`; a marker invalid on either side is
+/// left out. Throws when no trunk marker is valid on both sides.
+template <std::floating_point Real>
+geometry::rigid_transform<Real> alignment(const sign<Real>& previous, const sign<Real>& next,
+                                          const align_options& o = {}) {
+  using gapless::detail::expects;
+  expects(o.frames >= 1, [&] { return "alignment: frames = " + std::to_string(o.frames) + "; expected at least 1"; });
+  expects(o.vertical_axis >= 0 && o.vertical_axis <= 2,
+          [&] { return "alignment: vertical_axis " + std::to_string(o.vertical_axis) + " is not 0, 1 or 2"; });
+  const auto trunk = trunk_markers(previous.take, o.trunk);
+  std::vector<index_type> in_next;
+  std::vector<std::string> names;
+  for (index_type m : trunk) {
+    names.push_back(previous.take.marker_name(m));
+    in_next.push_back(next.take.marker_index(names.back()));
+  }
+  const Eigen::Matrix3Xd a = detail::mean_positions(previous.take, trunk, std::max<index_type>(previous.begin, previous.end - o.frames), previous.end);
+  const Eigen::Matrix3Xd b = detail::mean_positions(next.take, in_next, next.begin, std::min(next.end, next.begin + o.frames));
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  std::vector<index_type> valid;
+  for (index_type i = 0; i < a.cols(); ++i)
+    if (a.col(i).allFinite() && b.col(i).allFinite()) valid.push_back(i), ca += a.col(i), cb += b.col(i);
+  expects(!valid.empty(), [&] {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    return "alignment: no trunk marker (" + list + ") is valid at the junction of both signs";
+  });
+  ca /= double(valid.size());
+  cb /= double(valid.size());
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  if (o.rotate_about_vertical && valid.size() >= 2) {
+    const int u = (o.vertical_axis + 1) % 3, w = (o.vertical_axis + 2) % 3; // horizontal plane, right-handed
+    double dot = 0, cross = 0;
+    for (index_type i : valid) {
+      const Eigen::Vector3d p = b.col(i) - cb, q = a.col(i) - ca;
+      dot += p(u) * q(u) + p(w) * q(w);
+      cross += p(u) * q(w) - p(w) * q(u);
+    }
+    Eigen::Vector3d up = Eigen::Vector3d::Zero();
+    up(o.vertical_axis) = 1;
+    rotation = Eigen::AngleAxisd(std::atan2(cross, dot), up).toRotationMatrix();
+  }
+  geometry::rigid_transform<Real> t;
+  t.rotation = rotation.template cast<Real>();
+  t.translation = (ca - rotation * cb).template cast<Real>();
+  return t;
+}
+
+/// `next` carried onto `previous` by `alignment`.
+template <std::floating_point Real>
+sign<Real> aligned(const sign<Real>& previous, const sign<Real>& next, const align_options& o = {}) {
+  return {geometry::transformed(next.take, alignment(previous, next, o)), next.begin, next.end};
+}
+
+} // namespace gapless::splice

@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Where a sign starts and ends in a take recorded from and back to a rest pose, and the cut
+/// of the take at those boundaries.
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/core/error.hpp"
+#include "gapless/splice/motion.hpp"
+
+namespace gapless::splice {
+
+/// How `find_sign_boundaries` decides.
+enum class boundary_rule {
+  /// The sign is the stretch between the end of the lift out of rest and the start of the
+  /// drop back: movement onset and offset from the hands' speed with hysteresis, then the
+  /// speed minima where the hands arrive in, and leave, the signing space.
+  hand_speed,
+  /// The thesis's signing-space box (ch. 3.3): the sign is the frames where a hand is inside
+  /// the box, first to last.
+  signing_space,
+};
+
+/// An axis-aligned box in the clip's coordinates (mm).
+struct box {
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(-1e300);
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(1e300);
+  bool contains(const Eigen::Vector3d& p) const { return (p.array() >= min.array()).all() && (p.array() <= max.array()).all(); }
+};
+
+struct boundary_options {
+  boundary_rule rule = boundary_rule::hand_speed;
+  /// Hand markers by name; empty = `hand_markers`' rule (names with HAND, else WR).
+  std::vector<std::string> hands;
+  /// Hysteresis on the smoothed hand speed, as fractions of its peak in the take: the hands
+  /// certainly move above `start_fraction`, are still again below `stop_fraction`.
+  double start_fraction = 0.2;
+  double stop_fraction = 0.05;
+  /// Floor of both thresholds (mm/s), so marker jitter in a still take is not movement.
+  double min_speed_mm_s = 30.0;
+  /// Moving-average length of the speed (s).
+  double smoothing_s = 0.05;
+  /// The hands are in signing space when lifted at least this fraction of their highest
+  /// lift above the rest height (rule hand_speed; and signing_space without a `space`).
+  double space_fraction = 0.3;
+  /// The signing-space box of rule signing_space; without it, the box is "above
+  /// rest + space_fraction × lift".
+  std::optional<box> space;
+  int vertical_axis = 2; ///< 0, 1, 2 = x, y, z (C3D labs: +z up)
+  /// Manual rows [first, second) of the sign: overrides every rule.
+  std::optional<std::pair<index_type, index_type>> manual;
+};
+
+/// What `find_sign_boundaries` found, and why.
+struct sign_boundaries {
+  index_type begin = 0, end = 0;                   ///< the sign: rows [begin, end)
+  index_type movement_begin = 0, movement_end = 0; ///< the hands leave rest / are still again
+  double rest_height_mm = 0, peak_lift_mm = 0, peak_speed_mm_s = 0;
+  std::vector<std::string> hands;
+  std::vector<std::string> notes; ///< one line per decision, with frame numbers
+};
+
+namespace detail {
+
+inline std::string frame_text(long frame) { return "frame " + std::to_string(frame); }
+
+inline double median(std::vector<double> v) {
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+/// From `from`, walks in direction `step` (±1) through a rise, if any, then down the fall to
+/// the local minimum of `s`; stops at `limit`.
+inline index_type walk_to_minimum(const std::vector<double>& s, index_type from, index_type limit, index_type step) {
+  auto at = [&](index_type r) { return s[static_cast<std::size_t>(r)]; };
+  index_type r = from;
+  while (r != limit && at(r + step) > at(r)) r += step;
+  while (r != limit && at(r + step) <= at(r)) r += step;
+  return r;
+}
+
+} // namespace detail
+
+/// The boundaries of the sign in `take` (see `boundary_rule`). Every threshold is relative
+/// to the take itself, so a slow and a fast signer are cut alike. A take without movement
+/// above the thresholds comes back whole, with a note saying so. O(frames × hands).
+/// Throws on a manual range outside the take, or hand names the take lacks.
+template <std::floating_point Real>
+sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_options& o = {}) {
+  using gapless::detail::expects;
+  sign_boundaries out;
+  const index_type n = take.frames();
+  expects(n >= 2, [&] { return "find_sign_boundaries: the take has " + std::to_string(n) + " frames; need at least 2"; });
+  expects(o.vertical_axis >= 0 && o.vertical_axis <= 2,
+          [&] { return "find_sign_boundaries: vertical_axis " + std::to_string(o.vertical_axis) + " is not 0, 1 or 2"; });
+  const auto hands = hand_markers(take, o.hands);
+  for (index_type m : hands) out.hands.push_back(take.marker_name(m));
+  out.begin = out.movement_begin = 0;
+  out.end = out.movement_end = n;
+  if (o.manual) {
+    const auto [b, e] = *o.manual;
+    expects(0 <= b && b < e && e <= n, [&] {
+      return "find_sign_boundaries: manual rows [" + std::to_string(b) + ", " + std::to_string(e) +
+             ") are not a non-empty range inside the take's " + std::to_string(n) + " frames";
+    });
+    out.begin = b;
+    out.end = e;
+    out.notes.push_back("manual: " + detail::frame_text(take.frame_number(b)) + " to " +
+                        detail::frame_text(take.frame_number(e - 1)));
+    return out;
+  }
+
+  const std::vector<double> s = hand_speed(take, hands, o.smoothing_s);
+  const std::vector<double> h = hand_height(take, hands, o.vertical_axis);
+  double peak = 0;
+  for (double v : s)
+    if (std::isfinite(v)) peak = std::max(peak, v);
+  out.peak_speed_mm_s = peak;
+  const double high = std::max(o.start_fraction * peak, o.min_speed_mm_s);
+  const double low = std::max(o.stop_fraction * peak, 0.5 * o.min_speed_mm_s);
+  auto speed = [&](index_type r) { return std::isfinite(s[std::size_t(r)]) ? s[std::size_t(r)] : 0.0; };
+  index_type first_fast = -1, last_fast = -1;
+  for (index_type r = 0; r < n; ++r)
+    if (speed(r) > high) {
+      if (first_fast < 0) first_fast = r;
+      last_fast = r;
+    }
+  if (first_fast < 0) {
+    out.notes.push_back("no movement: the hands' speed never exceeds " + detail::fixed(high) +
+                        " mm/s; the whole take is the sign");
+    return out;
+  }
+  index_type onset = first_fast, offset = last_fast;
+  while (onset > 0 && speed(onset - 1) >= low) --onset;
+  while (offset + 1 < n && speed(offset + 1) >= low) ++offset;
+  out.movement_begin = onset;
+  out.movement_end = offset + 1;
+  out.notes.push_back("movement: " + detail::frame_text(take.frame_number(onset)) + " to " +
+                      detail::frame_text(take.frame_number(offset)) + " (hand speed above " + detail::fixed(low) +
+                      " mm/s around the stretch above " + detail::fixed(high) + " mm/s; peak " +
+                      detail::fixed(peak) + " mm/s)");
+
+  // Rest height: the hands outside the movement (or where it starts, if it fills the take).
+  std::vector<double> rest;
+  for (index_type r = 0; r < n; ++r)
+    if (r < onset || r > offset) rest.push_back(h[std::size_t(r)]);
+  out.rest_height_mm = rest.size() >= 3 ? detail::median(rest) : h[std::size_t(onset)];
+  double lift = 0;
+  for (index_type r = onset; r <= offset; ++r)
+    if (std::isfinite(h[std::size_t(r)])) lift = std::max(lift, h[std::size_t(r)] - out.rest_height_mm);
+  out.peak_lift_mm = lift;
+
+  auto inside = [&](index_type r) {
+    if (o.rule == boundary_rule::signing_space && o.space) {
+      for (index_type m : hands) {
+        const Eigen::Vector3d p = take.position(r, m).template cast<double>();
+        if (p.allFinite() && o.space->contains(p)) return true;
+      }
+      return false;
+    }
+    const double v = h[std::size_t(r)];
+    return std::isfinite(v) && v - out.rest_height_mm >= o.space_fraction * lift;
+  };
+  index_type first_in = -1, last_in = -1;
+  for (index_type r = onset; r <= offset; ++r)
+    if (inside(r)) {
+      if (first_in < 0) first_in = r;
+      last_in = r;
+    }
+  if (first_in < 0) {
+    out.begin = onset;
+    out.end = offset + 1;
+    out.notes.push_back("the hands never enter the signing space; the sign is the whole movement");
+    return out;
+  }
+  const std::string space_text = o.rule == boundary_rule::signing_space && o.space
+                                     ? std::string("inside the signing-space box")
+                                     : "lifted " + detail::fixed(o.space_fraction * lift) + " mm above rest (" +
+                                           detail::fixed(o.space_fraction, 2) + " of the peak lift " +
+                                           detail::fixed(lift) + " mm)";
+  if (o.rule == boundary_rule::signing_space) {
+    out.begin = first_in;
+    out.end = last_in + 1;
+    out.notes.push_back("signing space: hands " + space_text + " from " + detail::frame_text(take.frame_number(first_in)) +
+                        " to " + detail::frame_text(take.frame_number(last_in)));
+    return out;
+  }
+  out.begin = detail::walk_to_minimum(s, first_in, last_in, +1);
+  index_type last = detail::walk_to_minimum(s, last_in, out.begin, -1);
+  out.end = last + 1;
+  out.notes.push_back("hands " + space_text + " from " + detail::frame_text(take.frame_number(first_in)) + " to " +
+                      detail::frame_text(take.frame_number(last_in)));
+  out.notes.push_back("sign: from the speed minimum ending the lift, " + detail::frame_text(take.frame_number(out.begin)) +
+                      ", to the one starting the drop, " + detail::frame_text(take.frame_number(last)));
+  return out;
+}
+
+/// The take cut to its sign plus `context_frames` rows on each side (fewer where the take
+/// ends), as a `sign` whose [begin, end) are the boundaries' rows in the cut clip.
+template <std::floating_point Real>
+sign<Real> trim(const clip<Real>& take, const sign_boundaries& b, index_type context_frames = 0) {
+  gapless::detail::expects(0 <= b.begin && b.begin < b.end && b.end <= take.frames() && context_frames >= 0, [&] {
+    return "trim: boundaries [" + std::to_string(b.begin) + ", " + std::to_string(b.end) + ") with " +
+           std::to_string(context_frames) + " context frames do not fit the take's " + std::to_string(take.frames()) +
+           " frames";
+  });
+  const index_type first = std::max<index_type>(0, b.begin - context_frames);
+  const index_type last = std::min<index_type>(take.frames(), b.end + context_frames);
+  return {take.sub_clip(first, last), b.begin - first, b.end - first};
+}
+
+} // namespace gapless::splice

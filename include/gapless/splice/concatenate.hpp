@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// `concatenate`: signs into a sentence, with a transition between each pair, and a record
+/// of where every output frame comes from.
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/core/error.hpp"
+#include "gapless/splice/align.hpp"
+#include "gapless/splice/duration.hpp"
+#include "gapless/splice/motion.hpp"
+#include "gapless/splice/transition.hpp"
+
+namespace gapless::splice {
+
+struct concatenate_options {
+  /// Carry each sign onto the one before it (`aligned`) before making the transition.
+  bool align = true;
+  align_options alignment{};
+  /// Hands whose travel the duration model sees; empty = `hand_markers`' rule.
+  std::vector<std::string> hands;
+};
+
+enum class part_kind { sign, transition };
+
+/// A stretch of the sentence: sign `index` (its rows begin … end), or the transition from
+/// sign `index` to sign `index + 1`.
+struct part {
+  part_kind kind = part_kind::sign;
+  std::size_t index = 0;
+  index_type begin = 0, end = 0; ///< output rows [begin, end)
+};
+
+/// Where an output frame comes from: row `row` of sign `sign`'s take, or (sign = −1) a
+/// transition.
+struct frame_source {
+  int sign = -1;
+  index_type row = -1;
+  friend bool operator==(const frame_source&, const frame_source&) = default;
+};
+
+/// A sentence: the clip, its parts in order, one source per frame, and notes on each junction.
+template <std::floating_point Real>
+struct sentence {
+  gapless::clip<Real> clip;
+  std::vector<part> parts;
+  std::vector<frame_source> sources;
+  std::vector<std::string> notes;
+};
+
+/// The signs in order, each (when `options.align`) carried onto the previous one, with the
+/// frames `duration` gives and `transition` makes between each pair. Markers are the first
+/// sign's, in its order; every later sign must have them all (by name; extra markers are
+/// dropped). The output's rate is the signs' rate, its first frame 1. With `align` off and
+/// whole takes (`whole_take`) the output is exactly the first take's frames, the transition
+/// frames, the second take's frames, and so on.
+/// Throws on no signs, an empty sign, different rates, or a missing marker (named).
+template <std::floating_point Real, class Transition, duration_model Duration>
+  requires transition_policy<Transition, Real>
+sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& transition, const Duration& duration,
+                           const concatenate_options& o = {}) {
+  using gapless::detail::expects;
+  expects(!signs.empty(), [] { return std::string("concatenate: no signs"); });
+  const auto& names = signs[0].take.marker_names();
+  std::vector<sign<Real>> ready;
+  ready.reserve(signs.size());
+  for (std::size_t i = 0; i < signs.size(); ++i) {
+    const auto& s = signs[i];
+    expects(0 <= s.begin && s.begin < s.end && s.end <= s.take.frames(), [&] {
+      return "concatenate: sign " + std::to_string(i + 1) + " has rows [" + std::to_string(s.begin) + ", " +
+             std::to_string(s.end) + ") of a take of " + std::to_string(s.take.frames()) +
+             " frames; expected a non-empty range inside it";
+    });
+    expects(s.take.rate() == signs[0].take.rate(), [&] {
+      return "concatenate: sign " + std::to_string(i + 1) + " is at " + detail::fixed(s.take.rate(), 3) +
+             " Hz, sign 1 at " + detail::fixed(signs[0].take.rate(), 3) + " Hz; resample one first";
+    });
+    for (const auto& n : names)
+      expects(s.take.find_marker(n).has_value(),
+              [&] { return "concatenate: sign " + std::to_string(i + 1) + " has no marker \"" + n + "\" of sign 1"; });
+    sign<Real> same{s.take.marker_names() == names ? s.take : s.take.select_markers(names), s.begin, s.end};
+    ready.push_back(i > 0 && o.align ? aligned(ready.back(), same, o.alignment) : std::move(same));
+  }
+  const auto hands = hand_markers(ready[0].take, o.hands);
+
+  std::vector<index_type> gaps(ready.size(), 0);
+  std::vector<std::string> notes;
+  index_type total = ready[0].frames();
+  for (std::size_t i = 1; i < ready.size(); ++i) {
+    double travel = 0;
+    for (index_type m : hands) {
+      const auto [p0, p1] = detail::junction_ends(ready[i - 1], ready[i], m);
+      if (const double d = (p1 - p0).norm(); std::isfinite(d)) travel = std::max(travel, d);
+    }
+    const index_type n = duration.frames(junction{travel, ready[0].take.rate()});
+    expects(n >= 0, [&] { return "concatenate: the duration model gave " + std::to_string(n) + " frames"; });
+    gaps[i] = n;
+    total += n + ready[i].frames();
+    notes.push_back("junction " + std::to_string(i) + ": hands travel " + detail::fixed(travel) + " mm; " +
+                    std::to_string(n) + " frames of " + Transition::name);
+  }
+
+  sentence<Real> out{gapless::clip<Real>(names, total, time_base{ready[0].take.rate(), 1}), {}, {}, std::move(notes)};
+  out.sources.reserve(static_cast<std::size_t>(total));
+  index_type row = 0;
+  for (std::size_t i = 0; i < ready.size(); ++i) {
+    if (i > 0) {
+      const index_type n = gaps[i];
+      if (n > 0) {
+        const auto made = transition.transition(ready[i - 1], ready[i], n);
+        out.clip.data().middleRows(row, n) = made;
+        index_type unmade = 0;
+        for (index_type c = 0; c < made.cols(); c += 3) unmade += std::isnan(made(0, c)) ? 1 : 0;
+        if (unmade)
+          out.notes.push_back("junction " + std::to_string(i) + ": " + std::to_string(unmade) +
+                              " markers left as gaps (too few valid context samples)");
+      }
+      out.parts.push_back({part_kind::transition, i - 1, row, row + n});
+      out.sources.insert(out.sources.end(), static_cast<std::size_t>(n), frame_source{});
+      row += n;
+    }
+    const auto& s = ready[i];
+    out.clip.data().middleRows(row, s.frames()) = s.take.data().middleRows(s.begin, s.frames());
+    out.parts.push_back({part_kind::sign, i, row, row + s.frames()});
+    for (index_type r = s.begin; r < s.end; ++r) out.sources.push_back({static_cast<int>(i), r});
+    row += s.frames();
+  }
+  return out;
+}
+
+/// `concatenate` over a vector or initializer list of signs.
+template <std::floating_point Real, class Transition, duration_model Duration>
+  requires transition_policy<Transition, Real>
+sentence<Real> concatenate(const std::vector<sign<Real>>& signs, const Transition& transition, const Duration& duration,
+                           const concatenate_options& o = {}) {
+  return concatenate(std::span<const sign<Real>>(signs), transition, duration, o);
+}
+
+} // namespace gapless::splice

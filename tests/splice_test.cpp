@@ -1,0 +1,354 @@
+// SPDX-License-Identifier: MIT
+// Splicing signs: boundaries on synthetic takes with known answers and on the real
+// sign-language take, trimming, alignment, duration models, every transition policy's
+// properties (exact on straight lines, meets the signs, arch height, via point), and the
+// layout and annotations of `concatenate`.
+#include <doctest/doctest.h>
+
+#include <gapless/interp.hpp>
+#include <gapless/splice.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "c3d/c3d.hpp"
+#include "test_support.hpp"
+
+using namespace gapless;
+using splice::sign;
+
+namespace {
+
+double minimum_jerk_shape(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * s * (10 - 15 * s + 6 * s * s);
+}
+
+/// A take at 100 Hz: rest (hands at z = 800) for `rest` frames, a minimum-jerk lift of 40
+/// frames to z = 1200, a stroke (a circle of 80 mm radius in the frontal plane, with a
+/// minimum-jerk angle so it starts and ends still) of `stroke` frames, a 40-frame drop and
+/// rest again. The sign is the stroke: rows [rest + 40, rest + 40 + stroke). Trunk markers
+/// stand still at `offset`; RFIN rides 60 mm above RHAND.
+template <class Real>
+clip<Real> synthetic_take(index_type rest = 50, index_type stroke = 60, Eigen::Vector3d offset = Eigen::Vector3d::Zero(),
+                          double jitter_mm = 0, unsigned seed = 1) {
+  const std::vector<std::string> names{"C7", "CLAV", "STRN", "LSHO", "RSHO", "LHAND", "RHAND", "RFIN"};
+  const index_type n = rest + 40 + stroke + 40 + rest;
+  clip<Real> c(names, n, time_base{100.0, 1});
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0, jitter_mm);
+  const Eigen::Vector3d trunk[5] = {{0, 0, 1450}, {0, 80, 1400}, {0, 90, 1250}, {-180, 0, 1400}, {180, 0, 1400}};
+  for (index_type r = 0; r < n; ++r) {
+    Eigen::Vector3d rhand(200, 150, 800), lhand(-200, 150, 800);
+    const double lift = r < rest + 40 ? minimum_jerk_shape(double(r - rest) / 40)
+                                      : 1 - minimum_jerk_shape(double(r - rest - 40 - stroke) / 40);
+    rhand.z() += 400 * lift;
+    lhand.z() += 400 * lift;
+    if (r >= rest + 40 && r < rest + 40 + stroke) {
+      const double angle = 2 * std::numbers::pi * minimum_jerk_shape(double(r - rest - 40) / double(stroke - 1));
+      rhand += Eigen::Vector3d(80 * std::sin(angle), 0, 80 * (1 - std::cos(angle)));
+    }
+    const Eigen::Vector3d at[8] = {trunk[0], trunk[1], trunk[2], trunk[3], trunk[4], lhand, rhand,
+                                   rhand + Eigen::Vector3d(0, 0, 60)};
+    for (index_type m = 0; m < 8; ++m) {
+      Eigen::Vector3d p = at[m] + offset;
+      if (jitter_mm > 0) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      c.set_position(r, m, p.cast<Real>());
+    }
+  }
+  return c;
+}
+
+/// A sign whose every marker moves on one straight line at constant velocity: take rows
+/// 0 … frames−1 at times t0 + row.
+template <class Real>
+sign<Real> straight_sign(index_type frames, double t0) {
+  clip<Real> c({"A", "B"}, frames, time_base{100.0, 1});
+  for (index_type r = 0; r < frames; ++r) {
+    const double t = t0 + double(r);
+    c.set_position(r, 0, Eigen::Vector3d(10 + 2 * t, -3 * t, 1000 + 0.5 * t).cast<Real>());
+    c.set_position(r, 1, Eigen::Vector3d(-4 * t, 100 + t, 900 - 1.5 * t).cast<Real>());
+  }
+  return splice::whole_take(std::move(c));
+}
+
+template <class Real>
+constexpr double tolerance() {
+  return std::is_same_v<Real, float> ? 2e-2 : 1e-7;
+}
+
+} // namespace
+
+TEST_CASE_TEMPLATE("find_sign_boundaries: the stroke of a synthetic take, with and without jitter", Real, float, double) {
+  for (double jitter : {0.0, 0.5}) {
+    CAPTURE(jitter);
+    const auto take = synthetic_take<Real>(50, 60, Eigen::Vector3d::Zero(), jitter);
+    const auto b = splice::find_sign_boundaries(take);
+    CHECK(b.hands == std::vector<std::string>{"LHAND", "RHAND"});
+    CHECK(std::abs(b.begin - 90) <= 3);
+    CHECK(std::abs(b.end - 150) <= 3);
+    CHECK(b.movement_begin >= 45);
+    CHECK(b.movement_begin < 60);
+    CHECK(b.movement_end > 180);
+    CHECK(b.movement_end <= 200);
+    CHECK(std::abs(b.rest_height_mm - 800) < 2);
+    CHECK(b.peak_lift_mm > 400);
+    REQUIRE(b.notes.size() >= 3);
+    CHECK(b.notes.back().find("frame " + std::to_string(b.begin + 1)) != std::string::npos);
+  }
+}
+
+TEST_CASE("find_sign_boundaries: signing-space box, manual ranges, still takes, errors") {
+  const auto take = synthetic_take<double>();
+  splice::boundary_options o;
+  o.rule = splice::boundary_rule::signing_space;
+  o.space = splice::box{{-1000, -1000, 1150}, {1000, 1000, 2000}};
+  const auto boxed = splice::find_sign_boundaries(take, o);
+  // The hands pass z = 1150 during the lift (s ≈ 0.79 of the 40 frames) and the drop.
+  CHECK(boxed.begin > 70);
+  CHECK(boxed.begin < 90);
+  CHECK(boxed.end > 150);
+  CHECK(boxed.end < 170);
+  o.space.reset(); // the box is then "lifted 0.3 of the peak lift"
+  const auto derived = splice::find_sign_boundaries(take, o);
+  CHECK(derived.begin < boxed.begin);
+  CHECK(derived.end > boxed.end);
+
+  splice::boundary_options manual;
+  manual.manual = std::pair<index_type, index_type>{10, 20};
+  const auto m = splice::find_sign_boundaries(take, manual);
+  CHECK(m.begin == 10);
+  CHECK(m.end == 20);
+  CHECK(m.notes.at(0).find("manual") != std::string::npos);
+  manual.manual = std::pair<index_type, index_type>{10, 10000};
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(take, manual), doctest::Contains("10000"), invalid_argument);
+
+  clip<double> still({"RHAND", "C7"}, 100);
+  still.data().setConstant(500);
+  const auto s = splice::find_sign_boundaries(still);
+  CHECK(s.begin == 0);
+  CHECK(s.end == 100);
+  CHECK(s.notes.at(0).find("no movement") != std::string::npos);
+
+  splice::boundary_options bad_hand;
+  bad_hand.hands = {"RWRIST"};
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(take, bad_hand), doctest::Contains("RWRIST"), invalid_argument);
+}
+
+TEST_CASE("find_sign_boundaries on the real sign-language take M1_02_v2_gest1_sample0") {
+  if (!testing::have_real_data()) return;
+  const auto rec = c3d::read(testing::real_data_dir() / "M1_02_v2_gest1_sample0.c3d");
+  const auto& take = rec.points;
+  const auto b = splice::find_sign_boundaries(take);
+  for (const auto& n : b.notes) MESSAGE(n);
+  REQUIRE(b.hands.size() == 4); // LIHAND, LOHAND, RIHAND, ROHAND
+  // The take rests, lifts both hands ~0.4 s, signs, holds high and drops back: the sign must
+  // sit strictly inside the movement, start after the lift's speed peak and end before the
+  // drop's, and the hands must be well above rest at both boundaries.
+  CHECK(b.movement_begin < b.begin);
+  CHECK(b.begin < b.end);
+  CHECK(b.end < b.movement_end);
+  const auto hands = splice::hand_markers(take);
+  const auto speed = splice::hand_speed(take, hands);
+  const auto height = splice::hand_height(take, hands);
+  const auto lift_peak = std::max_element(speed.begin(), speed.begin() + b.begin) - speed.begin();
+  CHECK(lift_peak > b.movement_begin);
+  CHECK(speed[std::size_t(b.begin)] < 0.6 * speed[std::size_t(lift_peak)]);
+  CHECK(height[std::size_t(b.begin)] - b.rest_height_mm > 0.3 * b.peak_lift_mm);
+  CHECK(height[std::size_t(b.end - 1)] - b.rest_height_mm > 0.3 * b.peak_lift_mm);
+  // It rests at least 0.3 s before and 0.2 s after.
+  CHECK(b.movement_begin > index_type(0.3 * take.rate()));
+  CHECK(take.frames() - b.movement_end > index_type(0.2 * take.rate()));
+}
+
+TEST_CASE_TEMPLATE("trim keeps context rows; alignment undoes a move of the signer", Real, float, double) {
+  const auto take = synthetic_take<Real>();
+  splice::sign_boundaries b;
+  b.begin = 90;
+  b.end = 150;
+  const auto s = splice::trim(take, b, 10);
+  CHECK(s.take.frames() == 80);
+  CHECK(s.begin == 10);
+  CHECK(s.end == 70);
+  CHECK(s.take.first_frame() == 81);
+  CHECK(s.take.position(s.begin, 6) == take.position(90, 6));
+  const auto edge = splice::trim(take, b, 200);
+  CHECK(edge.take.frames() == take.frames());
+  CHECK(edge.begin == 90);
+
+  // The next take stands 120 mm aside and 30 mm higher, turned 20° about the vertical.
+  const double angle = 20 * std::numbers::pi / 180;
+  geometry::rigid_transform<Real> moved;
+  moved.rotation = Eigen::AngleAxis<Real>(Real(angle), Eigen::Matrix<Real, 3, 1>::UnitZ()).toRotationMatrix();
+  moved.translation = Eigen::Matrix<Real, 3, 1>(120, -40, 30);
+  const sign<Real> first = splice::whole_take(take);
+  const sign<Real> second = splice::whole_take(geometry::transformed(take, moved));
+  splice::align_options o;
+  o.rotate_about_vertical = true;
+  const auto back = splice::aligned(first, second, o);
+  double worst = 0;
+  for (index_type m = 0; m < take.markers(); ++m)
+    worst = std::max(worst, double((back.take.position(0, m) - take.position(take.frames() - 1, m)).norm()));
+  CHECK(worst < (std::is_same_v<Real, float> ? 5e-2 : 1e-6)); // rest pose at both ends: same positions
+  o.rotate_about_vertical = false;
+  const auto shifted = splice::aligned(first, second, o);
+  const auto t = splice::alignment(first, second, o);
+  CHECK(t.rotation.isIdentity());
+  // The trunk centroid matches; the hands, turned, do not.
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
+  for (index_type m = 0; m < 5; ++m)
+    a += take.position(take.frames() - 1, m).template cast<double>(), c += shifted.take.position(0, m).template cast<double>();
+  CHECK((a - c).norm() < (std::is_same_v<Real, float> ? 5e-2 : 1e-6));
+
+  splice::align_options missing;
+  missing.trunk = {"T10"};
+  CHECK_THROWS_WITH_AS(splice::alignment(first, second, missing), doctest::Contains("T10"), invalid_argument);
+}
+
+TEST_CASE("duration models: fixed, the thesis's distance rate, a fitted Fitts law") {
+  CHECK(splice::duration::fixed{12}.frames({500, 100}) == 12);
+  const splice::duration::distance_rate thesis;
+  CHECK(thesis.frames({200, 100}) == 30);
+  CHECK(thesis.frames({100, 100}) == 15);
+  CHECK(thesis.frames({200, 200}) == 60); // scaled with the rate
+  CHECK(thesis.frames({0, 100}) == 1);    // at least the minimum
+  const splice::duration::fitts law{0.15, 0.08, 40, 1};
+  CHECK(law.seconds(40) == doctest::Approx(0.23));
+  CHECK(law.frames({40, 100}) == 22);
+  CHECK(law.frames({1000, 100}) < 2 * law.frames({250, 100})); // less than linear
+
+  std::vector<splice::movement> moves;
+  for (double d : {20.0, 50.0, 80.0, 130.0, 200.0, 320.0, 500.0}) moves.push_back({0, 0, d, law.seconds(d), 0, 0});
+  const auto fit = splice::fit_fitts(moves);
+  CHECK(fit.law.a_s == doctest::Approx(0.15).epsilon(1e-3));
+  CHECK(fit.law.b_s == doctest::Approx(0.08).epsilon(1e-3));
+  CHECK(fit.law.c_mm == doctest::Approx(40).epsilon(1e-2));
+  CHECK(fit.rms_s < 1e-6);
+  CHECK(fit.samples == 7);
+  moves.resize(2);
+  CHECK_THROWS_WITH_AS(splice::fit_fitts(moves), doctest::Contains("2 movements"), invalid_argument);
+}
+
+TEST_CASE("movements: the take's lift, stroke and drop, with their arch") {
+  const auto take = synthetic_take<double>();
+  const auto moves = splice::movements(take, take.marker_index("LHAND"));
+  // The left hand only lifts and drops: two movements of 400 mm, straight (no arch).
+  REQUIRE(moves.size() == 2);
+  for (const auto& mv : moves) {
+    CHECK(mv.distance_mm == doctest::Approx(400).epsilon(0.02));
+    CHECK(mv.arch_mm < 1);
+    CHECK(mv.seconds == doctest::Approx(0.4).epsilon(0.1));
+  }
+  CHECK(splice::fit_arch_ratio(moves) < 0.01);
+}
+
+TEST_CASE_TEMPLATE("every transition policy is exact on straight lines at constant speed", Real, float, double) {
+  // Two signs on the same lines: the first covers t = 0 … 39, the second t = 52 … 91, so
+  // the 12 transition frames are t = 40 … 51 of the same straight motion.
+  const auto a = straight_sign<Real>(40, 0), b = straight_sign<Real>(40, 52);
+  const auto truth = straight_sign<Real>(12, 40);
+  auto check = [&](const auto& policy, const char* what) {
+    CAPTURE(what);
+    const auto made = policy.transition(a, b, 12);
+    REQUIRE(made.rows() == 12);
+    REQUIRE(made.cols() == 6);
+    CHECK(double((made - truth.take.data()).cwiseAbs().maxCoeff()) < tolerance<Real>() * 10);
+  };
+  using namespace gapless::interp;
+  check(splice::interpolated<linear<double>>{}, "linear");
+  check(splice::interpolated<linear<double>>{.context_frames = 1}, "linear, one frame a side");
+  check(splice::interpolated<pchip<double>>{}, "pchip");
+  check(splice::interpolated<cubic_spline<double>>{}, "spline");
+  check(splice::interpolated<cubic_spline<double>>{.context_frames = 4}, "spline, 4 frames");
+  check(splice::interpolated<akima<double>>{}, "akima");
+  check(splice::interpolated<makima<double>>{}, "makima");
+  check(splice::interpolated<catmull_rom<double>>{}, "catmull-rom");
+  check(splice::interpolated<quintic_spline<double>>{.context_frames = 10}, "quintic");
+  check(splice::interpolated<cubic_spline<float>>{}, "spline in float");
+  check(splice::minimum_jerk{}, "minimum jerk");
+  check(splice::minimum_jerk{.derivative_frames = 3}, "minimum jerk, raw differences");
+  check(splice::arched<>{.arch_ratio = 0}, "arched with no arch");
+  // The cross-fade blends a's continuation and b's lead-in, both on the line here.
+  const auto long_a = straight_sign<Real>(80, 0), long_b = straight_sign<Real>(80, 12);
+  const sign<Real> ca{long_a.take, 0, 40}, cb{long_b.take, 40, 80};
+  const auto faded = splice::cross_fade{}.transition(ca, cb, 12);
+  CHECK(double((faded - truth.take.data()).cwiseAbs().maxCoeff()) < tolerance<Real>() * 10);
+}
+
+TEST_CASE("arched and minimum-jerk transitions: the arch height, the via point, smooth ends") {
+  // Two still signs 300 mm apart horizontally: every interpolant gives the straight line;
+  // the arch lifts its middle by arch_ratio × 300 mm.
+  clip<double> left({"RHAND"}, 20), right({"RHAND"}, 20);
+  for (index_type r = 0; r < 20; ++r) {
+    left.set_position(r, 0, {0, 0, 1000});
+    right.set_position(r, 0, {300, 0, 1000});
+  }
+  const auto a = splice::whole_take(left), b = splice::whole_take(right);
+  const index_type n = 21; // odd: the middle, t = 10, is an output frame
+  const auto arch = splice::arched<>{.arch_ratio = 0.2}.transition(a, b, n);
+  CHECK(arch(10, 2) == doctest::Approx(1060));
+  CHECK(arch(10, 0) == doctest::Approx(150));
+  CHECK(std::abs(arch(10, 1)) < 1e-9);
+  const auto via = splice::minimum_jerk{.via_arch_ratio = 0.2}.transition(a, b, n);
+  CHECK(via(10, 2) == doctest::Approx(1060));
+  CHECK(via(10, 0) == doctest::Approx(150));
+  const auto plain = splice::minimum_jerk{}.transition(a, b, n);
+  CHECK(plain(10, 2) == doctest::Approx(1000));
+  CHECK(plain(10, 0) == doctest::Approx(150)); // symmetric minimum-jerk profile: half way at half time
+  // From rest to rest the minimum-jerk path starts and ends still: its first step is tiny.
+  CHECK(plain(0, 0) < 1.0);
+  CHECK(300 - plain(n - 1, 0) < 1.0);
+  // The via point keeps the jerk-optimal velocity there, not a stop: the hand passes through
+  // it at about the speed of the plain profile's peak (25.6 mm per frame).
+  CHECK(via(11, 0) - via(9, 0) > 20);
+}
+
+TEST_CASE_TEMPLATE("concatenate: exact layout with whole takes and no alignment, annotations, errors", Real, float, double) {
+  const auto take_a = synthetic_take<Real>(20, 40), take_b = synthetic_take<Real>(30, 50, {50, 20, 0});
+  const std::vector<sign<Real>> signs{splice::whole_take(take_a), splice::whole_take(take_b)};
+  splice::concatenate_options o;
+  o.align = false;
+  const auto s = splice::concatenate(signs, splice::interpolated<interp::makima<double>>{}, splice::duration::fixed{17}, o);
+  const index_type na = take_a.frames(), nb = take_b.frames();
+  REQUIRE(s.clip.frames() == na + 17 + nb);
+  CHECK(s.clip.data().topRows(na) == take_a.data());
+  CHECK(s.clip.data().bottomRows(nb) == take_b.data());
+  CHECK(s.clip.data().middleRows(na, 17).allFinite());
+  REQUIRE(s.parts.size() == 3);
+  CHECK(s.parts[0].kind == splice::part_kind::sign);
+  CHECK(s.parts[1].kind == splice::part_kind::transition);
+  CHECK(s.parts[1].begin == na);
+  CHECK(s.parts[1].end == na + 17);
+  CHECK(s.parts[2].index == 1);
+  REQUIRE(s.sources.size() == std::size_t(s.clip.frames()));
+  CHECK(s.sources[0] == splice::frame_source{0, 0});
+  CHECK(s.sources[std::size_t(na)] == splice::frame_source{});
+  CHECK(s.sources.back() == splice::frame_source{1, nb - 1});
+  CHECK(s.clip.first_frame() == 1);
+  CHECK(s.notes.at(0).find("17 frames") != std::string::npos);
+
+  // Trimmed and aligned: the second sign's trunk continues the first's.
+  const auto ba = splice::find_sign_boundaries(take_a), bb = splice::find_sign_boundaries(take_b);
+  const std::vector<sign<Real>> trimmed{splice::trim(take_a, ba, 10), splice::trim(take_b, bb, 10)};
+  const auto t = splice::concatenate(trimmed, splice::minimum_jerk{}, splice::duration::distance_rate{});
+  CHECK(t.clip.frames() == (ba.end - ba.begin) + (bb.end - bb.begin) + t.parts[1].end - t.parts[1].begin);
+  const index_type junction = t.parts[1].end;
+  CHECK(double((t.clip.position(junction, 0) - take_a.position(0, 0)).norm()) < 1e-3); // C7 back in place
+  CHECK(t.clip.data().allFinite());
+
+  // Markers are the first sign's; a later sign lacking one is named.
+  const std::vector<std::string> fewer{"C7", "RHAND"};
+  const std::vector<sign<Real>> short_second{signs[0], splice::whole_take(take_b.select_markers(fewer))};
+  CHECK_THROWS_WITH_AS(splice::concatenate(short_second, splice::cross_fade{}, splice::duration::fixed{5}),
+                       doctest::Contains("sign 2 has no marker \"CLAV\""), invalid_argument);
+  const std::vector<sign<Real>> subset{splice::whole_take(take_a.select_markers(fewer)), signs[1]};
+  CHECK(splice::concatenate(subset, splice::cross_fade{}, splice::duration::fixed{5}).clip.markers() == 2);
+  clip<Real> other_rate = take_b;
+  other_rate = clip<Real>(take_b.marker_names(), take_b.data(), time_base{120.0, 1});
+  const std::vector<sign<Real>> rates{signs[0], splice::whole_take(other_rate)};
+  CHECK_THROWS_WITH_AS(splice::concatenate(rates, splice::cross_fade{}, splice::duration::fixed{5}),
+                       doctest::Contains("120.000 Hz"), invalid_argument);
+}
