@@ -26,6 +26,12 @@ if(TARGET gapless_c3d)
   target_link_libraries(gapless-fill-accuracy PRIVATE gapless_c3d)
 endif()
 
+# Transition quality on the real recordings (docs/design/transitions.md).
+if(TARGET gapless_c3d)
+  add_executable(gapless-transition-accuracy transition_accuracy/transition_accuracy.cpp)
+  target_link_libraries(gapless-transition-accuracy PRIVATE gapless_c3d)
+endif()
+
 # The README's library example, compiled so the README cannot rot.
 add_executable(gapless-quickstart quickstart/quickstart.cpp)
 target_link_libraries(gapless-quickstart PRIVATE gapless::gapless)

@@ -13,7 +13,7 @@ declare -A allowed=(
   [geometry]="core geometry"
   [rotation]="core rotation"
   [skeleton]="core geometry rotation skeleton"
-  [splice]="core interp fill geometry rotation skeleton splice"
+  [splice]="core interp fill geometry rotation skeleton metrics splice" # metrics: one definition of speed (docs/design/decisions.md)
   [metrics]="core metrics"
 )
 passed=0 failed=0

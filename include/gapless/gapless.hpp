@@ -10,3 +10,4 @@
 #include "gapless/fill.hpp"
 #include "gapless/filter.hpp"
 #include "gapless/splice.hpp"
+#include "gapless/metrics.hpp"

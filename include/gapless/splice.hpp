@@ -5,8 +5,10 @@
 /// models, transition policies and `concatenate`.
 
 #include "gapless/splice/align.hpp"
+#include "gapless/splice/automatic.hpp"
 #include "gapless/splice/boundaries.hpp"
 #include "gapless/splice/concatenate.hpp"
 #include "gapless/splice/duration.hpp"
 #include "gapless/splice/motion.hpp"
+#include "gapless/splice/rigid_projected.hpp"
 #include "gapless/splice/transition.hpp"

@@ -95,16 +95,18 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
   index_type total = ready[0].frames();
   for (std::size_t i = 1; i < ready.size(); ++i) {
     double travel = 0;
+    bool seen = false;
     for (index_type m : hands) {
       const auto [p0, p1] = detail::junction_ends(ready[i - 1], ready[i], m);
-      if (const double d = (p1 - p0).norm(); std::isfinite(d)) travel = std::max(travel, d);
+      if (const double d = (p1 - p0).norm(); std::isfinite(d)) travel = std::max(travel, d), seen = true;
     }
     const index_type n = duration.frames(junction{travel, ready[0].take.rate()});
     expects(n >= 0, [&] { return "concatenate: the duration model gave " + std::to_string(n) + " frames"; });
     gaps[i] = n;
     total += n + ready[i].frames();
-    notes.push_back("junction " + std::to_string(i) + ": hands travel " + detail::fixed(travel) + " mm; " +
-                    std::to_string(n) + " frames of " + Transition::name);
+    notes.push_back("junction " + std::to_string(i) + ": " +
+                    (seen ? "hands travel " + detail::fixed(travel) + " mm" : std::string("no hand marker valid at both ends")) +
+                    "; " + std::to_string(n) + " frames of " + Transition::name);
   }
 
   sentence<Real> out{gapless::clip<Real>(names, total, time_base{ready[0].take.rate(), 1}), {}, {}, std::move(notes)};

@@ -16,6 +16,8 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/error.hpp"
+#include "gapless/metrics/compare.hpp"
+#include "gapless/metrics/smoothness.hpp"
 
 namespace gapless::splice {
 
@@ -52,17 +54,6 @@ inline std::string upper(std::string_view s) {
   return out;
 }
 
-/// Sum of the distances between consecutive valid positions of marker m (mm).
-template <std::floating_point Real>
-double path_length(const clip<Real>& c, index_type m) {
-  double length = 0;
-  for (index_type r = 1; r < c.frames(); ++r) {
-    const double d = double((c.position(r, m) - c.position(r - 1, m)).norm());
-    if (std::isfinite(d)) length += d;
-  }
-  return length;
-}
-
 /// Marker indices of `names`; throws naming an absent marker and the ones there are.
 template <std::floating_point Real>
 std::vector<index_type> indices_of(const clip<Real>& c, const std::vector<std::string>& names) {
@@ -76,7 +67,7 @@ std::vector<index_type> indices_of(const clip<Real>& c, const std::vector<std::s
 template <std::floating_point Real>
 std::vector<index_type> by_path_length(const clip<Real>& c, std::size_t count, bool shortest) {
   std::vector<std::pair<double, index_type>> lengths;
-  for (index_type m = 0; m < c.markers(); ++m) lengths.emplace_back(path_length(c, m), m);
+  for (index_type m = 0; m < c.markers(); ++m) lengths.emplace_back(metrics::path_length(c.marker(m)), m);
   std::sort(lengths.begin(), lengths.end());
   if (!shortest) std::reverse(lengths.begin(), lengths.end());
   std::vector<index_type> out;
@@ -122,8 +113,8 @@ std::vector<index_type> trunk_markers(const clip<Real>& c, const std::vector<std
   return detail::by_path_length(c, std::max<std::size_t>(3, static_cast<std::size_t>(c.markers()) / 4), true);
 }
 
-/// The hands' speed (mm/s) at every row: the fastest of `hands`, each by central differences
-/// (one-sided at the ends), smoothed by a centred moving average over `smoothing_s` seconds
+/// The hands' speed (mm/s) at every row: the fastest of `hands`, each by
+/// `metrics::speed_profile` (central differences, one-sided at the ends), smoothed by a centred moving average over `smoothing_s` seconds
 /// (an odd number of frames, at least 1). Rows where no hand is valid are NaN before
 /// smoothing and are skipped by the average.
 template <std::floating_point Real>
@@ -131,14 +122,10 @@ std::vector<double> hand_speed(const clip<Real>& c, const std::vector<index_type
   const index_type n = c.frames();
   std::vector<double> raw(static_cast<std::size_t>(n), std::nan(""));
   if (n < 2) return raw;
-  for (index_type r = 0; r < n; ++r) {
-    const index_type lo = std::max<index_type>(r - 1, 0), hi = std::min<index_type>(r + 1, n - 1);
-    double fastest = std::nan("");
-    for (index_type m : hands) {
-      const double v = double((c.position(hi, m) - c.position(lo, m)).norm()) * c.rate() / double(hi - lo);
-      if (std::isfinite(v) && !(v <= fastest)) fastest = v;
-    }
-    raw[static_cast<std::size_t>(r)] = fastest;
+  for (index_type m : hands) {
+    const std::vector<double> v = metrics::speed_profile(c.marker(m), c.rate());
+    for (std::size_t r = 0; r < raw.size(); ++r)
+      if (std::isfinite(v[r]) && !(v[r] <= raw[r])) raw[r] = v[r];
   }
   const index_type half = std::max<index_type>(0, static_cast<index_type>(std::lround(smoothing_s * c.rate())) / 2);
   std::vector<double> out(raw.size(), std::nan(""));

@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file
+/// Data-driven transitions: motion matching (borrow the most similar stretch of natural
+/// movement) and `automatic`, which validates every candidate policy on the signs' own
+/// movement and blends the best.
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <limits>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "gapless/core/clip.hpp"
+#include "gapless/interp/akima.hpp"
+#include "gapless/interp/cubic_spline.hpp"
+#include "gapless/interp/quintic_spline.hpp"
+#include "gapless/splice/motion.hpp"
+#include "gapless/splice/transition.hpp"
+
+namespace gapless::splice {
+
+namespace detail {
+
+/// Weight of b's offset at transition frame i of n: 10s³ − 15s⁴ + 6s⁵, s = (i + 1)/(n + 1).
+inline double fade_weight(index_type i, index_type n) {
+  const double s = double(i + 1) / double(n + 1);
+  return s * s * s * (10 - 15 * s + 6 * s * s);
+}
+
+} // namespace detail
+
+/// Motion matching (as motion graphs and in-betweening baselines do; Kovar, Gleicher &
+/// Pighin 2002): among every stretch of `frames` + 2 rows of natural movement in the two
+/// takes (a's and b's, all markers valid), the one whose displacement end to end best
+/// matches the junction's (b's first sign row − a's last, every marker) and whose velocities
+/// at its ends best match the signs' (weighted by `velocity_weight` × (frames + 1)², so both
+/// terms are in mm²), is copied, with the offsets at both ends blended out (weight
+/// 10s³ − 15s⁴ + 6s⁵). It shines on repetitive movement (gait) and can be far off elsewhere:
+/// `automatic` keeps it only when it validates. O((rows of both takes) × markers).
+struct motion_matched {
+  static constexpr const char* name = "motion matched";
+  double velocity_weight = 1.0;
+
+  template <std::floating_point Real>
+  typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {
+    auto out = detail::unmade(a, frames);
+    const index_type cols = out.cols();
+    if (frames < 1 || a.frames() < 2 || b.frames() < 2) return out;
+    const Eigen::VectorXd a_end = a.take.data().row(a.end - 1).transpose().template cast<double>();
+    const Eigen::VectorXd b_start = b.take.data().row(b.begin).transpose().template cast<double>();
+    const Eigen::VectorXd target = b_start - a_end;
+    const Eigen::VectorXd va = a_end - a.take.data().row(a.end - 2).transpose().template cast<double>();
+    const Eigen::VectorXd vb = b.take.data().row(b.begin + 1).transpose().template cast<double>() - b_start;
+    const double w = velocity_weight * double(frames + 1) * double(frames + 1);
+    double best = std::numeric_limits<double>::infinity();
+    const clip<Real>* source = nullptr;
+    index_type best_row = -1;
+    for (const clip<Real>* c : {&a.take, &b.take}) {
+      const auto& d = c->data();
+      // Rows r−2 … r+frames+1 are read for the stretch r−1 … r+frames and its velocities.
+      for (index_type r = 2; r + frames + 1 < c->frames(); ++r) {
+        double cost = 0;
+        for (index_type k = 0; k < cols && cost < best; ++k) {
+          const double s0 = double(d(r - 1, k)), s1 = double(d(r + frames, k));
+          const double disp = s1 - s0 - target(k);
+          const double v0 = (double(d(r, k)) - double(d(r - 2, k))) / 2 - va(k);
+          const double v1 = (double(d(r + frames + 1, k)) - double(d(r + frames - 1, k))) / 2 - vb(k);
+          cost += disp * disp + w * (v0 * v0 + v1 * v1);
+        }
+        if (cost < best) best = cost, source = c, best_row = r; // NaN rows never win: NaN < best is false
+      }
+    }
+    if (!source) return out;
+    const auto& d = source->data();
+    for (index_type i = 0; i < frames; ++i) {
+      const double f = detail::fade_weight(i, frames);
+      for (index_type k = 0; k < cols; ++k) {
+        const double start_offset = a_end(k) - double(d(best_row - 1, k));
+        const double end_offset = b_start(k) - double(d(best_row + frames, k));
+        out(i, k) = Real(double(d(best_row + i, k)) + (1 - f) * start_offset + f * end_offset);
+      }
+    }
+    return out;
+  }
+};
+
+/// The transition validated on the signs themselves, as `fill::automatic` is for gaps:
+/// windows of the transition's length are cut out of the natural movement next to the
+/// junction (`validation_windows` in all, alternately at the end of a and the start of b),
+/// every candidate rebuilds them, and the best `combine` candidates by mean squared error
+/// are blended with weights 1/MSE. Candidates: not-a-knot spline, Akima and quintic spline
+/// over the signs, minimum jerk with raw and with smoothed end derivatives, and motion
+/// matching. When no window fits (signs shorter than the transition), the spline alone.
+/// Costs about (validation_windows + 1) × the candidates' cost.
+struct automatic {
+  static constexpr const char* name = "auto";
+  int validation_windows = 4;
+  int combine = 3;
+
+  static auto candidates() {
+    return std::make_tuple(interpolated<interp::cubic_spline<double>>{}, interpolated<interp::akima<double>>{},
+                           interpolated<interp::quintic_spline<double>>{.context_frames = 48},
+                           minimum_jerk{.derivative_frames = 3}, minimum_jerk{.derivative_frames = 9},
+                           motion_matched{});
+  }
+
+  template <std::floating_point Real>
+  typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {
+    using matrix = typename clip<Real>::matrix;
+    const auto all = candidates();
+    constexpr std::size_t count = std::tuple_size_v<decltype(all)>;
+    std::vector<double> squared(count, 0.0);
+    int windows = 0;
+    const index_type margin = std::max<index_type>(3, frames / 2);
+    for (int j = 0; j < validation_windows; ++j) {
+      // Window j: in a when j is even, in b when odd; the k-th of its side sits k windows in.
+      const bool in_a = j % 2 == 0;
+      const index_type depth = margin + (j / 2) * (frames + margin);
+      const sign<Real>& s = in_a ? a : b;
+      const index_type begin = in_a ? s.end - depth - frames : s.begin + depth;
+      const index_type end = begin + frames;
+      const index_type lo = in_a ? 0 : s.begin, hi = in_a ? s.end : s.take.frames();
+      if (begin - lo < std::max<index_type>(frames, 6) || hi - end < 3) continue;
+      const sign<Real> before{s.take.sub_clip(lo, begin), 0, begin - lo};
+      const sign<Real> after{s.take.sub_clip(end, hi), 0, hi - end};
+      const auto truth = s.take.data().middleRows(begin, frames);
+      bool scored = false;
+      std::size_t i = 0;
+      std::apply([&](const auto&... p) { ((score(p.transition(before, after, frames), truth, squared[i++], scored)), ...); }, all);
+      windows += scored ? 1 : 0;
+    }
+    std::vector<matrix> made;
+    std::apply([&](const auto&... p) { (made.push_back(p.transition(a, b, frames)), ...); }, all);
+    if (windows == 0) return made[0];
+    std::vector<std::pair<double, std::size_t>> ranked;
+    for (std::size_t i = 0; i < count; ++i) ranked.emplace_back(squared[i] / windows, i);
+    std::sort(ranked.begin(), ranked.end());
+    matrix sum = matrix::Zero(made[0].rows(), made[0].cols());
+    Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic> weight = sum;
+    for (int k = 0; k < combine && k < int(count); ++k) {
+      const double w = 1.0 / std::max(ranked[std::size_t(k)].first, 1e-12);
+      const matrix& m = made[ranked[std::size_t(k)].second];
+      for (index_type e = 0; e < m.size(); ++e)
+        if (!std::isnan(m.data()[e])) sum.data()[e] += Real(w) * m.data()[e], weight.data()[e] += Real(w);
+    }
+    for (index_type e = 0; e < sum.size(); ++e)
+      sum.data()[e] = weight.data()[e] > 0 ? sum.data()[e] / weight.data()[e] : std::numeric_limits<Real>::quiet_NaN();
+    return sum;
+  }
+
+private:
+  /// Adds the mean squared 3-D error of `made` against `truth` (markers valid in both) to
+  /// `total`; a candidate that makes nothing scores infinity.
+  template <class Made, class Truth>
+  static void score(const Made& made, const Truth& truth, double& total, bool& scored) {
+    double sum = 0;
+    index_type n = 0;
+    for (index_type r = 0; r < truth.rows(); ++r)
+      for (index_type c = 0; c + 2 < truth.cols(); c += 3) {
+        double e = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double d = double(made(r, c + k)) - double(truth(r, c + k));
+          e += d * d;
+        }
+        if (std::isfinite(double(truth(r, c)) + double(truth(r, c + 1)) + double(truth(r, c + 2)))) {
+          sum += std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+          ++n;
+        }
+      }
+    if (n == 0) return;
+    total += sum / double(n);
+    scored = true;
+  }
+};
+
+} // namespace gapless::splice
