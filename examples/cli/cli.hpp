@@ -25,6 +25,9 @@ void add_convert(CLI::App& app);
 void add_fill(CLI::App& app);
 void add_filter(CLI::App& app);
 void add_clean(CLI::App& app);
+void add_segment(CLI::App& app);
+void add_splice(CLI::App& app);
+void add_compare(CLI::App& app);
 
 /// Reads a C3D file; errors name the file.
 c3d::recording load(const std::filesystem::path& path);

@@ -6,7 +6,7 @@
 #include "cli.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"gapless: repair optical motion-capture recordings (C3D in, C3D out)", "gapless"};
+  CLI::App app{"gapless: repair optical motion-capture recordings and splice signs into sentences (C3D in, C3D out)", "gapless"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "gapless 0.1.0");
   gapless::cli::add_info(app);
@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   gapless::cli::add_fill(app);
   gapless::cli::add_filter(app);
   gapless::cli::add_clean(app);
+  gapless::cli::add_segment(app);
+  gapless::cli::add_splice(app);
+  gapless::cli::add_compare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -95,10 +95,48 @@ fails_with "truncated file names the byte offset" "byte" "$gapless" info "$work/
 printf 'not a c3d file at all' >"$work/garbage.c3d"
 fails_with "garbage file" "byte" "$gapless" info "$work/garbage.c3d"
 
+# Splicing: segment, splice, compare.
+"$demo_clip" "$work/second.c3d" --seed 2 >/dev/null
+check "segment prints the sign's frames and why" bash -c \
+  "'$gapless' segment '$work/raw.c3d' | grep -q '^sign:     frames' && '$gapless' segment '$work/raw.c3d' | grep -q 'movement: frame'"
+check "segment --json has the boundaries" bash -c \
+  "'$gapless' segment --json '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"first_frame\"] <= d[\"last_frame\"] and d[\"notes\"] and d[\"hands\"]==[\"RHAND\"], d'"
+check "segment --range overrides the rule" bash -c \
+  "'$gapless' segment --json --range 100:199 '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"first_frame\"], d[\"last_frame\"])==(100, 199), d'"
+fails_with "segment --range outside the take" "outside the take" "$gapless" segment --range 500:900 "$work/raw.c3d"
+fails_with "segment --range that is not FIRST:LAST" "is not FIRST:LAST" "$gapless" segment --range 100 "$work/raw.c3d"
+check "splice --no-trim --no-align --frames 25: A's frames, 25, B's frames, annotated" bash -c \
+  "'$gapless' splice --no-trim --no-align --frames 25 --method spline '$work/raw.c3d' '$work/second.c3d' -o '$work/ab.c3d' --annotations '$work/ab.json' >/dev/null &&
+   '$gapless' info --json '$work/ab.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"frames\"], d[\"markers\"])==(1225, 12), d' &&
+   python3 -c 'import json; d=json.load(open(\"$work/ab.json\")); p=d[\"parts\"]; s=d[\"sources\"];
+assert [(x[\"kind\"], x[\"first_frame\"], x[\"last_frame\"]) for x in p]==[(\"sign\",1,600),(\"transition\",601,625),(\"sign\",626,1225)], p
+assert len(s)==1225 and s[600] is None and s[625][\"frame\"]==1 and s[599][\"frame\"]==600, s[598:627]'"
+for method in linear pchip spline akima makima catmull-rom quintic arched minimum-jerk minimum-jerk-via cross-fade motion-match auto; do
+  check "splice --method $method runs on three takes" bash -c \
+    "'$gapless' splice --method $method '$work/raw.c3d' '$work/second.c3d' '$work/raw.c3d' -o '$work/s-$method.c3d' | grep -q '^junction 2: '"
+done
+check "splice --duration fitts prints the fitted law" bash -c \
+  "'$gapless' splice --duration fitts --rotate --rigid '$work/raw.c3d' '$work/second.c3d' -o '$work/fitts.c3d' | grep -q '^Fitts law T = '"
+fails_with "splice refuses to overwrite an input" "refusing to overwrite" \
+  "$gapless" splice "$work/raw.c3d" "$work/second.c3d" -o "$work/second.c3d"
+fails_with "splice needs two takes" "IN" "$gapless" splice "$work/raw.c3d" -o "$work/one.c3d"
+fails_with "splice --frames excludes --duration" "excludes" \
+  "$gapless" splice --frames 5 --duration fitts "$work/raw.c3d" "$work/second.c3d" -o "$work/x.c3d"
+fails_with "splice with an unknown method" "not in" \
+  "$gapless" splice --method teleport "$work/raw.c3d" "$work/second.c3d" -o "$work/x.c3d"
+check "compare: a take against itself is 0 mm off" bash -c \
+  "'$gapless' compare --json '$work/raw.c3d' '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"mean_mm\"]==0 and d[\"duration_error_s\"]==0 and d[\"speed_markers\"]==[\"RHAND\"], d'"
+check "compare prints the table" bash -c \
+  "'$gapless' compare --per-marker '$work/ab.c3d' '$work/raw.c3d' | grep -q '^duration error 6.25 s'"
+
 if [ -d "$data" ]; then
   check "info on a real DEC recording" bash -c "'$gapless' info '$data/Eb015vr.c3d' | grep -q 'markers:  26'"
   check "real recording with NaN gaps: spline fill leaves only edge gaps" bash -c \
     "'$gapless' fill --method spline '$data/kinematics_tennis_serve_nan.c3d' '$work/tennis.c3d' | grep -q 'left 0 gaps'"
+  check "segment and splice the real sign-language take" bash -c \
+    "'$gapless' segment '$data/M1_02_v2_gest1_sample0.c3d' | grep -q 'sign: from the speed minimum' &&
+     '$gapless' splice --method arched '$data/M1_02_v2_gest1_sample0.c3d' '$data/M1_02_v2_gest1_sample0.c3d' -o '$work/twice.c3d' | grep -q '^arch ratio' &&
+     '$gapless' compare '$work/twice.c3d' '$data/M1_02_v2_gest1_sample0.c3d' | grep -q 'rigid pairs'"
 else
   echo "SKIPPED: real-recording CLI checks ($data is absent)"
 fi

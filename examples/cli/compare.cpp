@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: MIT
+// gapless compare SPLICED.c3d NATURAL.c3d [--speed-markers A,B] [--dtw-band N] [--per-marker] [--json]
+// — a spliced sentence against the same sentence signed naturally: error, timing,
+// smoothness, rigidity.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <gapless/metrics.hpp>
+#include <gapless/splice.hpp>
+
+#include "cli.hpp"
+#include "methods.hpp"
+
+namespace gapless::cli {
+
+namespace {
+
+nlohmann::json to_json(const metrics::compare_report& r) {
+  nlohmann::json markers = nlohmann::json::array();
+  for (const auto& m : r.markers)
+    markers.push_back({{"marker", m.marker},
+                       {"mean_mm", m.mean_mm},
+                       {"max_mm", m.max_mm},
+                       {"dtw_mean_mm", m.dtw_mean_mm},
+                       {"path_length_spliced_mm", m.path_length_spliced_mm},
+                       {"path_length_natural_mm", m.path_length_natural_mm}});
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"mean_mm", number(r.mean_mm)},
+          {"max_mm", number(r.max_mm)},
+          {"dtw_mean_mm", number(r.dtw_mean_mm)},
+          {"duration_spliced_s", r.duration_spliced_s},
+          {"duration_natural_s", r.duration_natural_s},
+          {"duration_error_s", r.duration_error_s},
+          {"peak_speed_spliced_mm_s", number(r.peak_speed_spliced)},
+          {"peak_speed_natural_mm_s", number(r.peak_speed_natural)},
+          {"peak_speed_ratio", number(r.peak_speed_ratio)},
+          {"sparc_spliced", number(r.sparc_spliced)},
+          {"sparc_natural", number(r.sparc_natural)},
+          {"ldlj_spliced", number(r.ldlj_spliced)},
+          {"ldlj_natural", number(r.ldlj_natural)},
+          {"rigidity_drift_mm", number(r.rigidity_drift_mm)},
+          {"rigid_pairs", r.rigid_pairs_used.size()},
+          {"speed_markers", r.speed_markers_used},
+          {"only_in_spliced", r.only_in_spliced},
+          {"only_in_natural", r.only_in_natural},
+          {"markers", markers}};
+}
+
+} // namespace
+
+void add_compare(CLI::App& app) {
+  struct options {
+    std::string spliced, natural, speed_markers;
+    index_type band = 0;
+    bool json = false, per_marker = false;
+  };
+  auto o = std::make_shared<options>();
+  auto* sub = app.add_subcommand("compare", "Compare a spliced sentence with the same sentence signed naturally");
+  sub->add_option("SPLICED", o->spliced, "The spliced sentence (C3D)")->required();
+  sub->add_option("NATURAL", o->natural, "The natural take of the same sentence (C3D)")->required();
+  sub->add_option("--speed-markers", o->speed_markers,
+                  "Markers whose speed gives peak speed, SPARC and LDLJ (default: the natural take's hand markers)");
+  sub->add_option("--dtw-band", o->band, "Sakoe-Chiba band of the DTW in frames (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--per-marker", o->per_marker, "Also print the error of every marker");
+  sub->add_flag("--json", o->json, "Print JSON instead of a table");
+  sub->callback([o] {
+    const auto spliced = load(o->spliced).points;
+    const auto natural = load(o->natural).points;
+    metrics::compare_options co;
+    co.dtw_band = o->band;
+    co.speed_markers = split_names(o->speed_markers);
+    if (co.speed_markers.empty())
+      for (index_type m : splice::hand_markers(natural))
+        if (spliced.find_marker(natural.marker_name(m))) co.speed_markers.push_back(natural.marker_name(m));
+    const auto r = metrics::compare(spliced, natural, co);
+    if (o->json) {
+      auto j = to_json(r);
+      j["spliced"] = o->spliced;
+      j["natural"] = o->natural;
+      std::cout << j.dump(2) << '\n';
+      return;
+    }
+    auto row = [](const std::string& what, double spliced_value, double natural_value, const std::string& unit) {
+      std::cout << std::left << std::setw(22) << what << std::right << std::setw(12) << spliced_value << std::setw(12)
+                << natural_value << "  " << unit << '\n';
+    };
+    std::cout << std::fixed << std::setprecision(2);
+    std::cout << "spliced " << o->spliced << " vs natural " << o->natural << '\n'
+              << "error after time normalisation: mean " << r.mean_mm << " mm, max " << r.max_mm << " mm\n"
+              << "error along the DTW path:       mean " << r.dtw_mean_mm << " mm\n\n"
+              << std::left << std::setw(22) << "" << std::right << std::setw(12) << "spliced" << std::setw(12)
+              << "natural" << '\n';
+    row("duration", r.duration_spliced_s, r.duration_natural_s, "s");
+    row("peak hand speed", r.peak_speed_spliced, r.peak_speed_natural, "mm/s");
+    std::cout << std::setprecision(3);
+    row("SPARC", r.sparc_spliced, r.sparc_natural, "(closer to 0 is smoother)");
+    row("LDLJ", r.ldlj_spliced, r.ldlj_natural, "(closer to 0 is smoother)");
+    std::cout << std::setprecision(2) << "\nduration error " << r.duration_error_s << " s; peak-speed ratio "
+              << r.peak_speed_ratio << "; rigidity drift " << r.rigidity_drift_mm << " mm over "
+              << r.rigid_pairs_used.size() << " rigid pairs\nspeed markers:";
+    for (const auto& m : r.speed_markers_used) std::cout << ' ' << m;
+    std::cout << '\n';
+    if (!r.only_in_spliced.empty() || !r.only_in_natural.empty())
+      std::cout << "markers only in the spliced take: " << r.only_in_spliced.size() << ", only in the natural take: "
+                << r.only_in_natural.size() << '\n';
+    if (o->per_marker) {
+      std::cout << '\n' << std::left << std::setw(16) << "marker" << std::right << std::setw(10) << "mean mm"
+                << std::setw(10) << "max mm" << std::setw(10) << "DTW mm" << '\n';
+      for (const auto& m : r.markers)
+        std::cout << std::left << std::setw(16) << m.marker << std::right << std::setw(10) << m.mean_mm << std::setw(10)
+                  << m.max_mm << std::setw(10) << m.dtw_mean_mm << '\n';
+    }
+  });
+}
+
+} // namespace gapless::cli

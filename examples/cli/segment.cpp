@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+// gapless segment IN.c3d [--rule speed|space] [--hands A,B] [--range FIRST:LAST]
+//                 [--space-fraction F] [--vertical x|y|z] [--json]
+// — where the sign starts and ends in a take recorded from and back to rest, and why.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "methods.hpp"
+#include "segment.hpp"
+
+namespace gapless::cli {
+
+splice::boundary_options boundary_settings::options(const clip<double>& take) const {
+  splice::boundary_options o;
+  o.rule = rule == "space" ? splice::boundary_rule::signing_space : splice::boundary_rule::hand_speed;
+  o.hands = split_names(hands);
+  o.space_fraction = space_fraction;
+  o.vertical_axis = vertical == "x" ? 0 : vertical == "y" ? 1 : 2;
+  if (!range.empty()) {
+    const auto colon = range.find(':');
+    long first = 0, last = 0;
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(range);
+      first = std::stol(range.substr(0, colon));
+      last = std::stol(range.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw usage_error("--range \"" + range + "\" is not FIRST:LAST (frame numbers of the file)");
+    }
+    const long begin = first - take.first_frame(), end = last - take.first_frame() + 1;
+    if (begin < 0 || end > take.frames() || begin >= end)
+      throw usage_error("--range " + range + " is outside the take's frames " + std::to_string(take.first_frame()) + ":" +
+                        std::to_string(take.frame_number(take.frames() - 1)));
+    o.manual = std::pair<index_type, index_type>{begin, end};
+  }
+  return o;
+}
+
+void add_boundary_options(CLI::App& sub, boundary_settings& s) {
+  sub.add_option("--rule", s.rule, "speed: hand speed with hysteresis; space: the signing-space rule of the thesis")
+      ->check(CLI::IsMember({"speed", "space"}))
+      ->capture_default_str();
+  sub.add_option("--hands", s.hands, "Hand markers, comma-separated (default: names with HAND, else WR)");
+  sub.add_option("--space-fraction", s.space_fraction,
+                 "The hands are in signing space when lifted this fraction of their highest lift above rest")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub.add_option("--vertical", s.vertical, "Vertical axis of the recording")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+}
+
+nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boundaries& b) {
+  return {{"first_frame", take.frame_number(b.begin)},
+          {"last_frame", take.frame_number(b.end - 1)},
+          {"begin_row", b.begin},
+          {"end_row", b.end},
+          {"movement_first_frame", take.frame_number(b.movement_begin)},
+          {"movement_last_frame", take.frame_number(b.movement_end - 1)},
+          {"rest_height_mm", b.rest_height_mm},
+          {"peak_lift_mm", b.peak_lift_mm},
+          {"peak_speed_mm_s", b.peak_speed_mm_s},
+          {"hands", b.hands},
+          {"notes", b.notes}};
+}
+
+void add_segment(CLI::App& app) {
+  struct options {
+    std::string file;
+    boundary_settings bounds;
+    bool json = false;
+  };
+  auto o = std::make_shared<options>();
+  auto* sub = app.add_subcommand("segment", "Find where the sign starts and ends in a take that rests before and after it");
+  sub->add_option("FILE", o->file, "C3D take to segment")->required();
+  add_boundary_options(*sub, o->bounds);
+  sub->add_option("--range", o->bounds.range, "The sign's frames FIRST:LAST given by hand (overrides the rule)");
+  sub->add_flag("--json", o->json, "Print JSON instead of text");
+  sub->callback([o] {
+    const auto rec = load(o->file);
+    const auto& take = rec.points;
+    const auto b = splice::find_sign_boundaries(take, o->bounds.options(take));
+    if (o->json) {
+      auto j = boundaries_json(take, b);
+      j["file"] = o->file;
+      std::cout << j.dump(2) << '\n';
+      return;
+    }
+    std::cout << "file:     " << o->file << '\n'
+              << "sign:     frames " << take.frame_number(b.begin) << " to " << take.frame_number(b.end - 1) << " ("
+              << b.end - b.begin << " frames, " << double(b.end - b.begin) / take.rate() << " s)\n"
+              << "movement: frames " << take.frame_number(b.movement_begin) << " to "
+              << take.frame_number(b.movement_end - 1) << '\n'
+              << "hands:    ";
+    for (std::size_t i = 0; i < b.hands.size(); ++i) std::cout << (i ? ", " : "") << b.hands[i];
+    std::cout << "\nwhy:\n";
+    for (const auto& n : b.notes) std::cout << "  " << n << '\n';
+  });
+}
+
+} // namespace gapless::cli

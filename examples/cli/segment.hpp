@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The sign-boundary options shared by `gapless segment` and `gapless splice`.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <gapless/splice.hpp>
+
+#include "cli.hpp"
+
+namespace gapless::cli {
+
+struct boundary_settings {
+  std::string rule = "speed", hands, vertical = "z", range;
+  double space_fraction = 0.3;
+  /// The library's options for `take` (--range is in the file's frame numbers).
+  splice::boundary_options options(const clip<double>& take) const;
+};
+
+/// Registers --rule, --hands, --space-fraction and --vertical on `sub`.
+void add_boundary_options(CLI::App& sub, boundary_settings& s);
+
+/// The boundaries as JSON, in the take's frame numbers and rows.
+nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boundaries& b);
+
+} // namespace gapless::cli

@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: MIT
+// gapless splice [--method M] [--frames N | --duration fixed|distance|fitts] [--context K]
+//                [--arch R] [--no-trim] [--no-align] [--rotate] [--rigid] [--hands A,B]
+//                [--annotations FILE.json] A.c3d B.c3d [C.c3d ...] -o OUT.c3d
+// — signs recorded one by one into one sentence, with a transition between each pair.
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <gapless/splice.hpp>
+
+#include "cli.hpp"
+#include "methods.hpp"
+#include "segment.hpp"
+#include "transitions.hpp"
+
+namespace gapless::cli {
+
+namespace {
+
+c3d::recording recording_of(clip<double> points) {
+  c3d::recording rec;
+  rec.points = std::move(points);
+  rec.residuals = Eigen::MatrixXf::Zero(rec.points.frames(), rec.points.markers());
+  rec.camera_masks = c3d::camera_mask_matrix::Zero(rec.points.frames(), rec.points.markers());
+  for (index_type m = 0; m < rec.points.markers(); ++m)
+    for (index_type r = 0; r < rec.points.frames(); ++r)
+      if (rec.points.is_gap(r, m)) rec.residuals(r, m) = -1.0f;
+  rec.labels = rec.points.marker_names();
+  rec.descriptions.assign(rec.labels.size(), "");
+  return rec;
+}
+
+/// Every hand's movements in every take: what the Fitts law and the arch ratio learn from.
+std::vector<splice::movement> natural_movements(const std::vector<splice::sign<double>>& signs,
+                                                const std::vector<std::string>& hands) {
+  std::vector<splice::movement> out;
+  for (const auto& s : signs)
+    for (index_type h : splice::hand_markers(s.take, hands)) {
+      const auto m = splice::movements(s.take, h);
+      out.insert(out.end(), m.begin(), m.end());
+    }
+  return out;
+}
+
+} // namespace
+
+void add_splice(CLI::App& app) {
+  struct options {
+    std::vector<std::string> in;
+    std::string out, method = "auto", duration = "distance", annotations;
+    boundary_settings bounds;
+    index_type frames = -1, context = 0;
+    double arch = -1;
+    bool no_trim = false, no_align = false, rotate = false, rigid = false;
+  };
+  auto o = std::make_shared<options>();
+  auto* sub = app.add_subcommand("splice", "Splice signs recorded one by one into a sentence, with transitions between them");
+  sub->add_option("IN", o->in, "C3D takes, one sign each, in sentence order (at least two)")->required()->expected(2, -1);
+  sub->add_option("-o,--output", o->out, "C3D file to write (never one of the inputs)")->required();
+  sub->add_option("--method", o->method, "Transition policy")
+      ->check(CLI::IsMember(transition_names))
+      ->capture_default_str();
+  auto* frames = sub->add_option("--frames", o->frames, "Transition length in frames (a fixed duration)")
+                     ->check(CLI::NonNegativeNumber);
+  sub->add_option("--duration", o->duration,
+                  "Duration model: fixed (30 frames), distance (30 frames per 200 mm at 100 Hz), fitts (fitted to the takes)")
+      ->check(CLI::IsMember({"fixed", "distance", "fitts"}))
+      ->capture_default_str()
+      ->excludes(frames);
+  sub->add_option("--context", o->context, "Sign frames each side the interpolants see (0: the whole sign)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--arch", o->arch, "Arch ratio of arched and minimum-jerk-via (default: fitted to the takes' movements)")
+      ->check(CLI::Range(-1.0, 1.0));
+  sub->add_flag("--no-trim", o->no_trim, "Keep every frame of every take (no sign boundaries)");
+  sub->add_flag("--no-align", o->no_align, "Do not move each take onto the previous one");
+  sub->add_flag("--rotate", o->rotate, "Also turn each take about the vertical to face as the previous one");
+  sub->add_flag("--rigid", o->rigid, "Keep the lengths of marker pairs that are rigid in the signs");
+  add_boundary_options(*sub, o->bounds);
+  sub->add_option("--annotations", o->annotations,
+                  "Write JSON: the sentence's parts (sign / transition) and every frame's source");
+  sub->callback([o] {
+    for (const auto& in : o->in) refuse_to_overwrite(in, o->out);
+    std::vector<splice::sign<double>> signs;
+    nlohmann::json found = nlohmann::json::array();
+    for (const auto& in : o->in) {
+      auto rec = load(in);
+      if (o->no_trim) {
+        signs.push_back(splice::whole_take(std::move(rec.points)));
+        std::cout << in << ": whole take, " << signs.back().frames() << " frames\n";
+        continue;
+      }
+      const auto b = splice::find_sign_boundaries(rec.points, o->bounds.options(rec.points));
+      std::cout << in << ": sign at frames " << rec.points.frame_number(b.begin) << " to "
+                << rec.points.frame_number(b.end - 1) << " (" << b.end - b.begin << " frames)\n";
+      auto j = boundaries_json(rec.points, b);
+      j["file"] = in;
+      found.push_back(std::move(j));
+      // The rest of the take stays as context that cross-fades and validation may read.
+      signs.push_back(splice::trim(rec.points, b, rec.points.frames()));
+    }
+    const auto hands = split_names(o->bounds.hands);
+    transition_settings ts{.context = o->context, .arch_ratio = o->arch, .rigid = o->rigid};
+    if (o->arch < 0 && (o->method == "arched" || o->method == "minimum-jerk-via")) {
+      ts.arch_ratio = splice::fit_arch_ratio(natural_movements(signs, hands));
+      std::cout << "arch ratio " << std::setprecision(3) << ts.arch_ratio << " (median of the takes' movements)\n";
+    }
+    splice::concatenate_options co;
+    co.align = !o->no_align;
+    co.alignment.rotate_about_vertical = o->rotate;
+    co.alignment.vertical_axis = o->bounds.options(signs[0].take).vertical_axis;
+    co.hands = hands;
+    auto run = [&](const auto& duration) {
+      return with_transition(o->method, ts, [&](const auto& policy) {
+        return splice::concatenate(signs, policy, duration, co);
+      });
+    };
+    splice::sentence<double> s;
+    if (o->frames >= 0) s = run(splice::duration::fixed{o->frames});
+    else if (o->duration == "fixed") s = run(splice::duration::fixed{});
+    else if (o->duration == "distance") s = run(splice::duration::distance_rate{});
+    else {
+      const auto moves = natural_movements(signs, hands);
+      if (moves.size() < 3)
+        throw usage_error("--duration fitts: the takes have " + std::to_string(moves.size()) +
+                          " hand movements; need 3 to fit the law (use --duration distance)");
+      const auto fit = splice::fit_fitts(moves);
+      std::cout << "Fitts law T = " << fit.law.a_s << " + " << fit.law.b_s << " log2(1 + D / " << fit.law.c_mm
+                << " mm) s, fitted to " << fit.samples << " movements (rms " << fit.rms_s << " s)\n";
+      s = run(fit.law);
+    }
+    for (const auto& n : s.notes) std::cout << n << '\n';
+    save(recording_of(s.clip), o->in[0], o->out);
+    std::cout << "wrote " << o->out << ": " << s.clip.frames() << " frames (" << std::fixed << std::setprecision(2)
+              << double(s.clip.frames()) / s.clip.rate() << " s), " << s.clip.markers() << " markers\n";
+    if (!o->annotations.empty()) {
+      nlohmann::json parts = nlohmann::json::array(), sources = nlohmann::json::array();
+      for (const auto& p : s.parts)
+        parts.push_back({{"kind", p.kind == splice::part_kind::sign ? "sign" : "transition"},
+                         {"index", p.index},
+                         {"first_frame", s.clip.frame_number(p.begin)},
+                         {"last_frame", s.clip.frame_number(p.end - 1)},
+                         {"frames", p.end - p.begin}});
+      for (const auto& f : s.sources)
+        sources.push_back(f.sign < 0 ? nlohmann::json(nullptr)
+                                     : nlohmann::json{{"take", o->in[std::size_t(f.sign)]},
+                                                      {"frame", signs[std::size_t(f.sign)].take.frame_number(f.row)}});
+      std::ofstream file(o->annotations);
+      file << nlohmann::json{{"output", o->out}, {"method", o->method}, {"rate_hz", s.clip.rate()},
+                             {"parts", parts}, {"sources", sources}, {"boundaries", found}, {"notes", s.notes}}
+                  .dump(2)
+           << '\n';
+      if (!file) throw usage_error("cannot write \"" + o->annotations + "\"");
+    }
+  });
+}
+
+} // namespace gapless::cli
