@@ -352,3 +352,77 @@ TEST_CASE_TEMPLATE("concatenate: exact layout with whole takes and no alignment,
   CHECK_THROWS_WITH_AS(splice::concatenate(rates, splice::cross_fade{}, splice::duration::fixed{5}),
                        doctest::Contains("120.000 Hz"), invalid_argument);
 }
+
+namespace {
+
+/// A periodic take: every marker on its own ellipse, period 50 frames, rows [first, first+n).
+template <class Real>
+sign<Real> periodic_sign(index_type first, index_type n) {
+  clip<Real> c({"A", "B", "C"}, n, time_base{100.0, 1});
+  for (index_type r = 0; r < n; ++r) {
+    const double phase = 2 * std::numbers::pi * double(first + r) / 50;
+    for (index_type m = 0; m < 3; ++m)
+      c.set_position(r, m,
+                     Eigen::Vector3d(100 * double(m) + 80 * std::cos(phase + double(m)), 40 * std::sin(phase + double(m)), 1000 + 30 * std::sin(2 * phase))
+                         .cast<Real>());
+  }
+  return splice::whole_take(std::move(c));
+}
+
+} // namespace
+
+TEST_CASE_TEMPLATE("motion matching rebuilds periodic movement; automatic chooses it there and is exact on lines", Real,
+                   float, double) {
+  // The window t = 200 … 229 of a periodic movement: the same phase lies one period earlier
+  // in a, so the matched stretch is the truth itself and the offsets are zero.
+  const auto a = periodic_sign<Real>(0, 200), b = periodic_sign<Real>(230, 200), truth = periodic_sign<Real>(200, 30);
+  const auto matched = splice::motion_matched{}.transition(a, b, 30);
+  const double tol = std::is_same_v<Real, float> ? 5e-3 : 1e-9;
+  CHECK(double((matched - truth.take.data()).cwiseAbs().maxCoeff()) < tol * 100);
+  const auto chosen = splice::automatic{}.transition(a, b, 30);
+  const auto spline = splice::interpolated<interp::cubic_spline<double>>{}.transition(a, b, 30);
+  const double auto_error = double((chosen - truth.take.data()).cwiseAbs().maxCoeff());
+  CHECK(auto_error < 0.5 * double((spline - truth.take.data()).cwiseAbs().maxCoeff()));
+  // Straight lines at constant speed: every candidate is exact, and so is their blend.
+  const auto la = straight_sign<Real>(60, 0), lb = straight_sign<Real>(60, 72), line = straight_sign<Real>(12, 60);
+  CHECK(double((splice::automatic{}.transition(la, lb, 12) - line.take.data()).cwiseAbs().maxCoeff()) <
+        tolerance<Real>() * 100);
+  CHECK(double((splice::motion_matched{}.transition(la, lb, 12) - line.take.data()).cwiseAbs().maxCoeff()) <
+        tolerance<Real>() * 100);
+  // Signs too short for any validation window: the spline alone.
+  const auto sa = straight_sign<Real>(8, 0), sb = straight_sign<Real>(8, 38);
+  CHECK(splice::automatic{}.transition(sa, sb, 30) ==
+        splice::interpolated<interp::cubic_spline<double>>{}.transition(sa, sb, 30));
+}
+
+TEST_CASE("rigid_projected keeps the length of a rotating bar that interpolation shortens") {
+  // Two markers on a 200 mm bar turning half a turn about its centre during the transition:
+  // the straight-line (linear) transition shortens the bar to nothing in the middle; the
+  // projection restores the length at every frame and leaves the bar's centre where it was.
+  auto bar = [](index_type first, index_type n) {
+    clip<double> c({"P", "Q"}, n);
+    for (index_type r = 0; r < n; ++r) {
+      const double angle = std::numbers::pi * std::clamp(double(first + r - 19) / 21.0, 0.0, 1.0);
+      const Eigen::Vector3d half(100 * std::cos(angle), 100 * std::sin(angle), 0);
+      c.set_position(r, 0, Eigen::Vector3d(0, 0, 1000) + half);
+      c.set_position(r, 1, Eigen::Vector3d(0, 0, 1000) - half);
+    }
+    return splice::whole_take(std::move(c));
+  };
+  const auto a = bar(0, 20), b = bar(40, 20);
+  const splice::interpolated<interp::linear<double>> line{.context_frames = 1};
+  const auto plain = line.transition(a, b, 20);
+  const auto kept = splice::rigid_projected<decltype(line)>{.inner = line}.transition(a, b, 20);
+  double shortest = 1e9, worst = 0;
+  for (index_type r = 0; r < 20; ++r) {
+    shortest = std::min(shortest, (plain.block<1, 3>(r, 0) - plain.block<1, 3>(r, 3)).norm());
+    worst = std::max(worst, std::abs((kept.block<1, 3>(r, 0) - kept.block<1, 3>(r, 3)).norm() - 200));
+    CHECK((kept.block<1, 3>(r, 0) + kept.block<1, 3>(r, 3) - plain.block<1, 3>(r, 0) - plain.block<1, 3>(r, 3)).norm() <
+          1e-9);
+  }
+  CHECK(shortest < 20);
+  CHECK(worst < 1e-6);
+  // Markers that are not rigid in the signs are left as the inner policy made them.
+  const auto free = splice::rigid_projected<decltype(line)>{.inner = line, .max_variation = 0}.transition(a, b, 20);
+  CHECK(free == plain);
+}

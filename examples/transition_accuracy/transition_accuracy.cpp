@@ -67,10 +67,8 @@ std::vector<policy> policies() {
       make("motion-match", splice::motion_matched{}),
       make("auto", splice::automatic{}),
       make("rigid-spline", splice::rigid_projected<splice::interpolated<cubic_spline<double>>>{}),
+      make("rigid-min-jerk", splice::rigid_projected<splice::minimum_jerk>{}),
       make("rigid-auto", splice::rigid_projected<splice::automatic>{}),
-      make("rigid-mj", splice::rigid_projected<splice::minimum_jerk>{}),
-      make("rigid-mm", splice::rigid_projected<splice::motion_matched>{}),
-      make("rigid-akima", splice::rigid_projected<splice::interpolated<akima<double>>>{}),
   };
 }
 

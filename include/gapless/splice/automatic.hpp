@@ -93,10 +93,11 @@ struct motion_matched {
 /// windows of the transition's length are cut out of the natural movement next to the
 /// junction (`validation_windows` in all, alternately at the end of a and the start of b),
 /// every candidate rebuilds them, and the best `combine` candidates by mean squared error
-/// are blended with weights 1/MSE. Candidates: not-a-knot spline, Akima and quintic spline
-/// over the signs, minimum jerk with raw and with smoothed end derivatives, and motion
-/// matching. When no window fits (signs shorter than the transition), the spline alone.
-/// Costs about (validation_windows + 1) × the candidates' cost.
+/// are blended with weights 1/MSE (where one leaves a sample NaN, the others make it).
+/// Candidates: not-a-knot spline, Akima and
+/// quintic spline over the signs, minimum jerk with raw and with smoothed end derivatives,
+/// and motion matching. When no window fits (signs shorter than the transition), the spline
+/// alone. Costs about (validation_windows + 1) × the candidates' cost.
 struct automatic {
   static constexpr const char* name = "auto";
   int validation_windows = 4;
@@ -114,8 +115,11 @@ struct automatic {
     using matrix = typename clip<Real>::matrix;
     const auto all = candidates();
     constexpr std::size_t count = std::tuple_size_v<decltype(all)>;
-    std::vector<double> squared(count, 0.0);
-    int windows = 0;
+    const index_type markers = a.take.markers();
+    // squared[i](m): summed per-window mean squared error of candidate i on marker m; seen(m):
+    // the windows in which marker m had truth.
+    std::vector<Eigen::VectorXd> squared(count, Eigen::VectorXd::Zero(markers));
+    Eigen::VectorXd seen = Eigen::VectorXd::Zero(markers);
     const index_type margin = std::max<index_type>(3, frames / 2);
     for (int j = 0; j < validation_windows; ++j) {
       // Window j: in a when j is even, in b when odd; the k-th of its side sits k windows in.
@@ -129,52 +133,54 @@ struct automatic {
       const sign<Real> before{s.take.sub_clip(lo, begin), 0, begin - lo};
       const sign<Real> after{s.take.sub_clip(end, hi), 0, hi - end};
       const auto truth = s.take.data().middleRows(begin, frames);
-      bool scored = false;
       std::size_t i = 0;
-      std::apply([&](const auto&... p) { ((score(p.transition(before, after, frames), truth, squared[i++], scored)), ...); }, all);
-      windows += scored ? 1 : 0;
+      std::apply([&](const auto&... p) { (score(p.transition(before, after, frames), truth, squared[i++]), ...); }, all);
+      for (index_type m = 0; m < markers; ++m)
+        if (truth.middleCols(3 * m, 3).array().isFinite().rowwise().all().any()) seen(m) += 1;
     }
     std::vector<matrix> made;
     std::apply([&](const auto&... p) { (made.push_back(p.transition(a, b, frames)), ...); }, all);
-    if (windows == 0) return made[0];
+    if (seen.maxCoeff() == 0) return made[0];
+    // Candidates ranked by their error pooled over markers and windows. (Ranking each marker
+    // by its own errors measured no better: docs/design/transitions.md.)
     std::vector<std::pair<double, std::size_t>> ranked;
-    for (std::size_t i = 0; i < count; ++i) ranked.emplace_back(squared[i] / windows, i);
+    for (std::size_t i = 0; i < count; ++i) ranked.emplace_back(squared[i].sum() / seen.sum(), i);
     std::sort(ranked.begin(), ranked.end());
-    matrix sum = matrix::Zero(made[0].rows(), made[0].cols());
-    Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic> weight = sum;
-    for (int k = 0; k < combine && k < int(count); ++k) {
-      const double w = 1.0 / std::max(ranked[std::size_t(k)].first, 1e-12);
-      const matrix& m = made[ranked[std::size_t(k)].second];
-      for (index_type e = 0; e < m.size(); ++e)
-        if (!std::isnan(m.data()[e])) sum.data()[e] += Real(w) * m.data()[e], weight.data()[e] += Real(w);
+    matrix out = matrix::Constant(frames, 3 * markers, std::numeric_limits<Real>::quiet_NaN());
+    for (index_type e = 0; e < out.size(); ++e) {
+      double sum = 0, weight = 0;
+      for (int k = 0; k < combine && k < int(count); ++k) {
+        const double v = double(made[ranked[std::size_t(k)].second].data()[e]);
+        const double w = 1.0 / std::max(ranked[std::size_t(k)].first, 1e-12);
+        if (std::isfinite(v) && std::isfinite(w)) sum += w * v, weight += w;
+      }
+      if (weight > 0) out.data()[e] = Real(sum / weight);
     }
-    for (index_type e = 0; e < sum.size(); ++e)
-      sum.data()[e] = weight.data()[e] > 0 ? sum.data()[e] / weight.data()[e] : std::numeric_limits<Real>::quiet_NaN();
-    return sum;
+    return out;
   }
 
 private:
-  /// Adds the mean squared 3-D error of `made` against `truth` (markers valid in both) to
-  /// `total`; a candidate that makes nothing scores infinity.
+  /// Adds each marker's mean squared 3-D error of `made` against `truth` over the rows where
+  /// the truth is valid to `squared`; a candidate that makes nothing there scores infinity.
   template <class Made, class Truth>
-  static void score(const Made& made, const Truth& truth, double& total, bool& scored) {
-    double sum = 0;
-    index_type n = 0;
-    for (index_type r = 0; r < truth.rows(); ++r)
-      for (index_type c = 0; c + 2 < truth.cols(); c += 3) {
-        double e = 0;
+  static void score(const Made& made, const Truth& truth, Eigen::VectorXd& squared) {
+    for (index_type m = 0; 3 * m + 2 < truth.cols(); ++m) {
+      double sum = 0;
+      index_type n = 0;
+      for (index_type r = 0; r < truth.rows(); ++r) {
+        double e = 0, t = 0;
         for (int k = 0; k < 3; ++k) {
-          const double d = double(made(r, c + k)) - double(truth(r, c + k));
+          const double d = double(made(r, 3 * m + k)) - double(truth(r, 3 * m + k));
           e += d * d;
+          t += double(truth(r, 3 * m + k));
         }
-        if (std::isfinite(double(truth(r, c)) + double(truth(r, c + 1)) + double(truth(r, c + 2)))) {
-          sum += std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
-          ++n;
-        }
+        if (!std::isfinite(t)) continue;
+        sum += std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+        ++n;
       }
-    if (n == 0) return;
-    total += sum / double(n);
-    scored = true;
+      if (n == 0) continue;
+      squared(m) += sum / double(n);
+    }
   }
 };
 
