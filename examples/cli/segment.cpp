@@ -2,6 +2,7 @@
 // gapless segment IN.c3d [--rule speed|space] [--hands A,B] [--range FIRST:LAST]
 //                 [--space-fraction F] [--vertical x|y|z] [--json]
 // — where the sign starts and ends in a take recorded from and back to rest, and why.
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -91,7 +92,8 @@ void add_segment(CLI::App& app) {
     }
     std::cout << "file:     " << o->file << '\n'
               << "sign:     frames " << take.frame_number(b.begin) << " to " << take.frame_number(b.end - 1) << " ("
-              << b.end - b.begin << " frames, " << double(b.end - b.begin) / take.rate() << " s)\n"
+              << b.end - b.begin << " frames, " << std::fixed << std::setprecision(2)
+              << double(b.end - b.begin) / take.rate() << " s)\n"
               << "movement: frames " << take.frame_number(b.movement_begin) << " to "
               << take.frame_number(b.movement_end - 1) << '\n'
               << "hands:    ";

@@ -56,7 +56,7 @@ void add_splice(CLI::App& app) {
     std::string out, method = "auto", duration = "distance", annotations;
     boundary_settings bounds;
     index_type frames = -1, context = 0;
-    double arch = -1;
+    double arch = 0.1;
     bool no_trim = false, no_align = false, rotate = false, rigid = false;
   };
   auto o = std::make_shared<options>();
@@ -76,8 +76,9 @@ void add_splice(CLI::App& app) {
   sub->add_option("--context", o->context, "Sign frames each side the interpolants see (0: the whole sign)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  sub->add_option("--arch", o->arch, "Arch ratio of arched and minimum-jerk-via (default: fitted to the takes' movements)")
-      ->check(CLI::Range(-1.0, 1.0));
+  auto* arch = sub->add_option("--arch", o->arch,
+                               "Arch ratio of arched and minimum-jerk-via (default: fitted to the takes' movements)")
+                   ->check(CLI::Range(-1.0, 1.0));
   sub->add_flag("--no-trim", o->no_trim, "Keep every frame of every take (no sign boundaries)");
   sub->add_flag("--no-align", o->no_align, "Do not move each take onto the previous one");
   sub->add_flag("--rotate", o->rotate, "Also turn each take about the vertical to face as the previous one");
@@ -85,7 +86,7 @@ void add_splice(CLI::App& app) {
   add_boundary_options(*sub, o->bounds);
   sub->add_option("--annotations", o->annotations,
                   "Write JSON: the sentence's parts (sign / transition) and every frame's source");
-  sub->callback([o] {
+  sub->callback([o, arch] {
     for (const auto& in : o->in) refuse_to_overwrite(in, o->out);
     std::vector<splice::sign<double>> signs;
     nlohmann::json found = nlohmann::json::array();
@@ -107,7 +108,7 @@ void add_splice(CLI::App& app) {
     }
     const auto hands = split_names(o->bounds.hands);
     transition_settings ts{.context = o->context, .arch_ratio = o->arch, .rigid = o->rigid};
-    if (o->arch < 0 && (o->method == "arched" || o->method == "minimum-jerk-via")) {
+    if (arch->count() == 0 && (o->method == "arched" || o->method == "minimum-jerk-via")) {
       ts.arch_ratio = splice::fit_arch_ratio(natural_movements(signs, hands));
       std::cout << "arch ratio " << std::setprecision(3) << ts.arch_ratio << " (median of the takes' movements)\n";
     }
