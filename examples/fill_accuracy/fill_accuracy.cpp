@@ -17,6 +17,7 @@
 #include <gapless/interp.hpp>
 
 #include "c3d/c3d.hpp"
+#include "common/accuracy_args.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -90,13 +91,6 @@ index_type nearest_neighbour(const clip<double>& c, index_type m, index_type b, 
   return best;
 }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 } // namespace
 
@@ -104,34 +98,15 @@ constexpr const char* usage =
     "usage: gapless-fill-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,...] [--methods auto,pca,...] [--csv]\n";
 
 int run(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::cerr << usage;
-    return argc < 2 ? 2 : 0;
-  }
-  const std::filesystem::path dir = argv[1];
-  int trials = 20;
-  unsigned seed = 1;
-  bool csv = false;
-  std::vector<std::string> chosen; // methods to run; empty: all
-  std::vector<std::string> files{"M1_02_v2_gest1_sample0.c3d", "ART-Human_hands_real_no6dof.c3d", "test1.c3d",
+  gapless::examples::accuracy_args args;
+  args.files = {"M1_02_v2_gest1_sample0.c3d", "ART-Human_hands_real_no6dof.c3d", "test1.c3d",
                                  "Vicon.c3d", "golfswing1.c3d", "Sample_Jump2.c3d", "Qualisys.c3d",
                                  "kinematics_tennis_serve.c3d"};
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--trials" && i + 1 < argc) trials = std::atoi(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
-    else if (a == "--files" && i + 1 < argc) files = split(argv[++i]);
-    else if (a == "--methods" && i + 1 < argc) chosen = split(argv[++i]);
-    else if (a == "--csv") csv = true;
-    else {
-      std::cerr << "unknown argument " << a << '\n' << usage;
-      return 2;
-    }
-  }
+  if (const auto status = gapless::examples::parse_accuracy_args(argc, argv, usage, "--methods", args)) return *status;
   const std::vector<double> lengths{0.05, 0.1, 0.2, 0.4, 0.8, 1.6};
   std::vector<method> all;
   for (auto& m : methods())
-    if (chosen.empty() || std::find(chosen.begin(), chosen.end(), m.name) != chosen.end()) all.push_back(std::move(m));
+    if (args.chosen.empty() || std::find(args.chosen.begin(), args.chosen.end(), m.name) != args.chosen.end()) all.push_back(std::move(m));
   if (all.empty()) {
     std::cerr << "--methods names none of linear, pchip, spline, akima, makima, quintic, pattern, rigid, pca, affine, auto\n";
     return 2;
@@ -139,8 +114,8 @@ int run(int argc, char** argv) {
   // error[setting][length][method] summed over trials, and the count
   std::map<int, std::map<double, std::map<std::string, std::pair<double, int>>>> error;
   std::map<std::string, double> seconds;
-  for (const auto& file : files) {
-    const auto rec = gapless::c3d::read(dir / file);
+  for (const auto& file : args.files) {
+    const auto rec = gapless::c3d::read(args.dir / file);
     const clip<double>& c = rec.points;
     std::vector<index_type> complete;
     for (index_type m = 0; m < c.markers(); ++m) {
@@ -152,11 +127,11 @@ int run(int argc, char** argv) {
       std::cerr << file << ": no complete marker, skipped\n";
       continue;
     }
-    std::mt19937 rng(seed);
+    std::mt19937 rng(args.seed);
     for (const double seconds_long : lengths) {
       const auto len = std::max<index_type>(1, static_cast<index_type>(std::lround(seconds_long * c.rate())));
       if (len + 10 >= c.frames()) continue;
-      for (int t = 0; t < trials; ++t) {
+      for (int t = 0; t < args.trials; ++t) {
         trial tr;
         bool found = false;
         for (int attempt = 0; attempt < 200 && !found; ++attempt) {
@@ -229,7 +204,7 @@ int run(int argc, char** argv) {
     for (const double l : lengths) std::cout << std::right << std::setw(10) << error[setting][l]["trials"].second;
     std::cout << '\n';
   }
-  if (csv)
+  if (args.csv)
     for (const auto& [name, s] : seconds) std::cout << "time," << name << ',' << s << '\n';
   return 0;
 }

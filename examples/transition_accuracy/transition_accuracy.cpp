@@ -13,6 +13,7 @@
 #include <gapless/splice.hpp>
 
 #include "c3d/c3d.hpp"
+#include "common/accuracy_args.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -72,45 +73,19 @@ std::vector<policy> policies() {
   };
 }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 constexpr const char* usage = "usage: gapless-transition-accuracy DATA_DIR [--trials N] [--seed S] [--files A.c3d,...] "
                               "[--policies spline,min-jerk,...] [--csv]\n";
 
 int run(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::cerr << usage;
-    return argc < 2 ? 2 : 0;
-  }
-  const std::filesystem::path dir = argv[1];
-  int trials = 20;
-  unsigned seed = 1;
-  bool csv = false;
-  std::vector<std::string> chosen;
-  std::vector<std::string> files{"M1_02_v2_gest1_sample0.c3d", "ART-Human_hands_real_no6dof.c3d", "test1.c3d",
+  gapless::examples::accuracy_args args;
+  args.files = {"M1_02_v2_gest1_sample0.c3d", "ART-Human_hands_real_no6dof.c3d", "test1.c3d",
                                  "Vicon.c3d", "golfswing1.c3d", "Sample_Jump2.c3d", "kinematics_tennis_serve.c3d",
                                  "shd01.c3d"};
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--trials" && i + 1 < argc) trials = std::atoi(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
-    else if (a == "--files" && i + 1 < argc) files = split(argv[++i]);
-    else if (a == "--policies" && i + 1 < argc) chosen = split(argv[++i]);
-    else if (a == "--csv") csv = true;
-    else {
-      std::cerr << "unknown argument " << a << '\n' << usage;
-      return 2;
-    }
-  }
+  if (const auto status = gapless::examples::parse_accuracy_args(argc, argv, usage, "--policies", args)) return *status;
   std::vector<policy> all;
   for (auto& p : policies())
-    if (chosen.empty() || std::find(chosen.begin(), chosen.end(), p.name) != chosen.end()) all.push_back(std::move(p));
+    if (args.chosen.empty() || std::find(args.chosen.begin(), args.chosen.end(), p.name) != args.chosen.end()) all.push_back(std::move(p));
   if (all.empty()) {
     std::cerr << "--policies names none of the policies\n";
     return 2;
@@ -119,15 +94,15 @@ int run(int argc, char** argv) {
   std::map<double, std::map<std::string, std::pair<double, int>>> error; // [length][policy] = (sum, count)
   std::map<std::string, std::map<std::string, double>> per_file;         // [file][policy] at 0.5 s
   std::map<std::string, double> seconds;
-  for (const auto& file : files) {
-    const auto rec = gapless::c3d::read(dir / file);
+  for (const auto& file : args.files) {
+    const auto rec = gapless::c3d::read(args.dir / file);
     const clip<double>& c = rec.points;
-    std::mt19937 rng(seed);
+    std::mt19937 rng(args.seed);
     for (const double window_s : lengths) {
       const auto len = std::max<index_type>(1, static_cast<index_type>(std::lround(window_s * c.rate())));
       const index_type margin = std::max<index_type>(10, len / 2);
       if (len + 2 * margin >= c.frames()) continue;
-      for (int t = 0; t < trials; ++t) {
+      for (int t = 0; t < args.trials; ++t) {
         const index_type begin = std::uniform_int_distribution<index_type>(margin, c.frames() - len - margin)(rng);
         const index_type end = begin + len;
         std::vector<index_type> moving;
@@ -155,12 +130,12 @@ int run(int argc, char** argv) {
           auto& cell = error[window_s][p.name];
           cell.first += sum / double(n);
           cell.second += 1;
-          if (window_s == 0.5) per_file[file][p.name] += sum / double(n) / trials;
+          if (window_s == 0.5) per_file[file][p.name] += sum / double(n) / args.trials;
         }
       }
     }
   }
-  std::cout << "mean 3-D error over the window (mm), markers moving >= 20 mm in it; " << trials
+  std::cout << "mean 3-D error over the window (mm), markers moving >= 20 mm in it; " << args.trials
             << " windows per file and length\n";
   std::cout << std::left << std::setw(14) << "policy";
   for (const double l : lengths) std::cout << std::right << std::setw(9) << (std::to_string(l).substr(0, 3) + " s");
@@ -179,7 +154,7 @@ int run(int argc, char** argv) {
   std::cout << std::left << std::setw(14) << "windows";
   for (const double l : lengths) std::cout << std::right << std::setw(9) << error[l]["trials"].second;
   std::cout << '\n';
-  if (csv) {
+  if (args.csv) {
     for (const auto& [file, row] : per_file)
       for (const auto& [name, e] : row) std::cout << "file0.5," << file << ',' << name << ',' << e << '\n';
     for (const auto& [name, s] : seconds) std::cout << "time," << name << ',' << s << '\n';

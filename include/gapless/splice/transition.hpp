@@ -116,6 +116,40 @@ inline Eigen::Vector3d arch_point(const Eigen::Vector3d& p0, const Eigen::Vector
 
 } // namespace detail
 
+namespace detail {
+
+/// `F` per coordinate over each channel's `junction_knots`, plus, where `via(m)` gives a
+/// point for marker m, that point as one more knot in the middle of the transition
+/// (t = (frames − 1)/2). Channels with fewer knots than `F::minimum_points` stay NaN.
+template <interp::buildable_interpolant F, std::floating_point Real, class ViaPoint>
+typename clip<Real>::matrix interpolate_junction(const sign<Real>& a, const sign<Real>& b, index_type frames,
+                                                 index_type context, const typename F::options& options, ViaPoint via) {
+  using T = typename F::value_type;
+  auto out = unmade(a, frames);
+  std::vector<T> t, x, at(static_cast<std::size_t>(frames)), y(static_cast<std::size_t>(frames));
+  for (index_type i = 0; i < frames; ++i) at[std::size_t(i)] = T(i);
+  const T middle = T(frames - 1) / 2;
+  for (index_type m = 0; m < a.take.markers(); ++m) {
+    const std::optional<Eigen::Vector3d> point = via(m);
+    for (int axis = 0; axis < 3; ++axis) {
+      const index_type col = 3 * m + axis;
+      junction_knots(a, b, col, context, frames, t, x);
+      if (point && point->allFinite() && frames >= 1) {
+        const auto pos = std::upper_bound(t.begin(), t.end(), middle) - t.begin();
+        t.insert(t.begin() + pos, middle);
+        x.insert(x.begin() + pos, T((*point)(axis)));
+      }
+      if (t.size() < F::minimum_points) continue;
+      const F f(t, x, options);
+      f.evaluate(at, y, interp::derivative::value);
+      for (index_type i = 0; i < frames; ++i) out(i, col) = Real(y[std::size_t(i)]);
+    }
+  }
+  return out;
+}
+
+} // namespace detail
+
 /// The thesis's method (ch. 3.3): `[first; zeros(gap); second]`, then the interpolant `F` per
 /// coordinate over the valid samples of `context_frames` sign rows on each side (0 = every
 /// row of both signs). Any `interp::buildable_interpolant`: linear, pchip, cubic_spline,
@@ -128,18 +162,8 @@ struct interpolated {
 
   template <std::floating_point Real>
   typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {
-    using T = typename F::value_type;
-    auto out = detail::unmade(a, frames);
-    std::vector<T> t, x, at(static_cast<std::size_t>(frames)), y(static_cast<std::size_t>(frames));
-    for (index_type i = 0; i < frames; ++i) at[std::size_t(i)] = T(i);
-    for (index_type col = 0; col < out.cols(); ++col) {
-      detail::junction_knots(a, b, col, context_frames, frames, t, x);
-      if (t.size() < F::minimum_points) continue;
-      const F f(t, x, options);
-      f.evaluate(at, y, interp::derivative::value);
-      for (index_type i = 0; i < frames; ++i) out(i, col) = Real(y[std::size_t(i)]);
-    }
-    return out;
+    return detail::interpolate_junction<F>(a, b, frames, context_frames, options,
+                                           [](index_type) { return std::optional<Eigen::Vector3d>{}; });
   }
 };
 
@@ -158,29 +182,10 @@ struct arched {
 
   template <std::floating_point Real>
   typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {
-    using T = typename F::value_type;
-    auto out = detail::unmade(a, frames);
-    std::vector<T> t, x, at(static_cast<std::size_t>(frames)), y(static_cast<std::size_t>(frames));
-    for (index_type i = 0; i < frames; ++i) at[std::size_t(i)] = T(i);
-    const T middle = T(frames - 1) / 2;
-    for (index_type m = 0; m < a.take.markers(); ++m) {
+    return detail::interpolate_junction<F>(a, b, frames, context_frames, options, [&](index_type m) {
       const auto [p0, p1] = detail::junction_ends(a, b, m);
-      const Eigen::Vector3d via = detail::arch_point(p0, p1, arch_ratio, vertical_axis);
-      for (int axis = 0; axis < 3; ++axis) {
-        const index_type col = 3 * m + axis;
-        detail::junction_knots(a, b, col, context_frames, frames, t, x);
-        if (via.allFinite() && frames >= 1) {
-          const auto pos = std::upper_bound(t.begin(), t.end(), middle) - t.begin();
-          t.insert(t.begin() + pos, middle);
-          x.insert(x.begin() + pos, T(via(axis)));
-        }
-        if (t.size() < F::minimum_points) continue;
-        const F f(t, x, options);
-        f.evaluate(at, y, interp::derivative::value);
-        for (index_type i = 0; i < frames; ++i) out(i, col) = Real(y[std::size_t(i)]);
-      }
-    }
-    return out;
+      return std::optional<Eigen::Vector3d>(detail::arch_point(p0, p1, arch_ratio, vertical_axis));
+    });
   }
 };
 
