@@ -379,6 +379,12 @@ TEST_CASE_TEMPLATE("motion matching rebuilds periodic movement; automatic choose
   const auto matched = splice::motion_matched{}.transition(a, b, 30);
   const double tol = std::is_same_v<Real, float> ? 5e-3 : 1e-9;
   CHECK(double((matched - truth.take.data()).cwiseAbs().maxCoeff()) < tol * 100);
+  // A marker missing at the junction is left as a gap; the others are still matched.
+  auto gappy = a;
+  gappy.take.set_gap(gappy.end - 1, 1);
+  const auto partly = splice::motion_matched{}.transition(gappy, b, 30);
+  CHECK(partly.middleCols(3, 3).array().isNaN().all());
+  CHECK(double((partly.leftCols(3) - truth.take.data().leftCols(3)).cwiseAbs().maxCoeff()) < tol * 100);
   const auto chosen = splice::automatic{}.transition(a, b, 30);
   const auto spline = splice::interpolated<interp::cubic_spline<double>>{}.transition(a, b, 30);
   const double auto_error = double((chosen - truth.take.data()).cwiseAbs().maxCoeff());

@@ -36,12 +36,13 @@ inline double fade_weight(index_type i, index_type n) {
 
 /// Motion matching (as motion graphs and in-betweening baselines do; Kovar, Gleicher &
 /// Pighin 2002): among every stretch of `frames` + 2 rows of natural movement in the two
-/// takes (a's and b's, all markers valid), the one whose displacement end to end best
-/// matches the junction's (b's first sign row − a's last, every marker) and whose velocities
-/// at its ends best match the signs' (weighted by `velocity_weight` × (frames + 1)², so both
-/// terms are in mm²), is copied, with the offsets at both ends blended out (weight
-/// 10s³ − 15s⁴ + 6s⁵). It shines on repetitive movement (gait) and can be far off elsewhere:
-/// `automatic` keeps it only when it validates. O((rows of both takes) × markers).
+/// takes (a's and b's), the one whose displacement end to end best matches the junction's
+/// (b's first sign row − a's last) and whose velocities at its ends best match the signs'
+/// (weighted by `velocity_weight` × (frames + 1)², so both terms are in mm²), over the
+/// channels valid at the junction, is copied, with the offsets at both ends blended out
+/// (weight 10s³ − 15s⁴ + 6s⁵). Markers missing at the junction stay NaN. It shines on
+/// repetitive movement (gait) and can be far off elsewhere: `automatic` keeps it only when
+/// it validates. O((rows of both takes) × markers).
 struct motion_matched {
   static constexpr const char* name = "motion matched";
   double velocity_weight = 1.0;
@@ -57,6 +58,12 @@ struct motion_matched {
     const Eigen::VectorXd va = a_end - a.take.data().row(a.end - 2).transpose().template cast<double>();
     const Eigen::VectorXd vb = b.take.data().row(b.begin + 1).transpose().template cast<double>() - b_start;
     const double w = velocity_weight * double(frames + 1) * double(frames + 1);
+    // Channels whose junction (ends and end velocities) is known are matched; the others,
+    // a marker missing at the junction, stay NaN.
+    std::vector<index_type> known;
+    for (index_type k = 0; k < cols; ++k)
+      if (std::isfinite(target(k) + va(k) + vb(k))) known.push_back(k);
+    if (known.empty()) return out;
     double best = std::numeric_limits<double>::infinity();
     const clip<Real>* source = nullptr;
     index_type best_row = -1;
@@ -65,7 +72,8 @@ struct motion_matched {
       // Rows r−2 … r+frames+1 are read for the stretch r−1 … r+frames and its velocities.
       for (index_type r = 2; r + frames + 1 < c->frames(); ++r) {
         double cost = 0;
-        for (index_type k = 0; k < cols && cost < best; ++k) {
+        for (std::size_t q = 0; q < known.size() && cost < best; ++q) {
+          const index_type k = known[q];
           const double s0 = double(d(r - 1, k)), s1 = double(d(r + frames, k));
           const double disp = s1 - s0 - target(k);
           const double v0 = (double(d(r, k)) - double(d(r - 2, k))) / 2 - va(k);
@@ -79,7 +87,7 @@ struct motion_matched {
     const auto& d = source->data();
     for (index_type i = 0; i < frames; ++i) {
       const double f = detail::fade_weight(i, frames);
-      for (index_type k = 0; k < cols; ++k) {
+      for (index_type k : known) {
         const double start_offset = a_end(k) - double(d(best_row - 1, k));
         const double end_offset = b_start(k) - double(d(best_row + frames, k));
         out(i, k) = Real(double(d(best_row + i, k)) + (1 - f) * start_offset + f * end_offset);
