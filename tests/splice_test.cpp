@@ -432,3 +432,23 @@ TEST_CASE("rigid_projected keeps the length of a rotating bar that interpolation
   const auto free = splice::rigid_projected<decltype(line)>{.inner = line, .max_variation = 0}.transition(a, b, 20);
   CHECK(free == plain);
 }
+
+TEST_CASE("hand and trunk markers: by name, then by how much they move") {
+  const auto take = synthetic_take<double>();
+  CHECK(splice::hand_markers(take) == std::vector<index_type>{5, 6}); // LHAND, RHAND
+  CHECK(splice::trunk_markers(take) == std::vector<index_type>{0, 1, 2, 3, 4});
+  CHECK(splice::hand_markers(take, {"RFIN"}) == std::vector<index_type>{7});
+  // Without telling names: the two markers that travel most are the hands; the quarter
+  // (at least 3) that travel least are the trunk.
+  auto anonymous = take;
+  for (index_type m = 0; m < take.markers(); ++m) anonymous.rename_marker(m, "M" + std::to_string(m));
+  CHECK(splice::hand_markers(anonymous) == std::vector<index_type>{6, 7}); // RHAND and RFIN draw the circle
+  const auto still = splice::trunk_markers(anonymous);
+  REQUIRE(still.size() == 3);
+  for (index_type m : still) CHECK(m < 5);
+  // Wrist markers stand in for hands.
+  auto wrists = take;
+  wrists.rename_marker(5, "LWRA");
+  wrists.rename_marker(6, "RWRA");
+  CHECK(splice::hand_markers(wrists) == std::vector<index_type>{5, 6});
+}
