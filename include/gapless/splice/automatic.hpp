@@ -24,16 +24,6 @@
 
 namespace gapless::splice {
 
-namespace detail {
-
-/// Weight of b's offset at transition frame i of n: 10s³ − 15s⁴ + 6s⁵, s = (i + 1)/(n + 1).
-inline double fade_weight(index_type i, index_type n) {
-  const double s = double(i + 1) / double(n + 1);
-  return s * s * s * (10 - 15 * s + 6 * s * s);
-}
-
-} // namespace detail
-
 /// Motion matching (as motion graphs and in-betweening baselines do; Kovar, Gleicher &
 /// Pighin 2002): among every stretch of `frames` + 2 rows of natural movement in the two
 /// takes (a's and b's), the one whose displacement end to end best matches the junction's
@@ -102,9 +92,8 @@ struct motion_matched {
 /// junction (`validation_windows` in all, alternately at the end of a and the start of b),
 /// every candidate rebuilds them, and the best `combine` candidates by mean squared error
 /// are blended with weights 1/MSE (where one leaves a sample NaN, the others make it).
-/// Candidates: not-a-knot spline, Akima and
-/// quintic spline over the signs, minimum jerk with raw and with smoothed end derivatives,
-/// and motion matching. When no window fits (signs shorter than the transition), the spline
+/// Candidates: not-a-knot spline, Akima and quintic spline over the signs, minimum jerk with
+/// raw and with smoothed end derivatives, and motion matching. When no window fits (signs shorter than the transition), the spline
 /// alone. Costs about (validation_windows + 1) × the candidates' cost.
 struct automatic {
   static constexpr const char* name = "auto";

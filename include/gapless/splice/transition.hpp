@@ -56,6 +56,13 @@ void junction_knots(const sign<Real>& a, const sign<Real>& b, index_type col, in
     if (const Real v = b.take.data()(r, col); !std::isnan(v)) t.push_back(T(frames + r - b.begin)), x.push_back(T(v));
 }
 
+/// Weight of b's side at transition frame i of n: 10s³ − 15s⁴ + 6s⁵ with s = (i + 1)/(n + 1),
+/// the minimum-jerk profile, so blends start and end with the weight at rest.
+inline double fade_weight(index_type i, index_type n) {
+  const double s = double(i + 1) / double(n + 1);
+  return s * s * s * (10 - 15 * s + 6 * s * s);
+}
+
 /// The junction's end points of marker m: a's last sign row and b's first.
 template <std::floating_point Real>
 std::pair<Eigen::Vector3d, Eigen::Vector3d> junction_ends(const sign<Real>& a, const sign<Real>& b, index_type m) {
@@ -258,7 +265,7 @@ struct cross_fade {
     for (index_type i = 0; i < frames; ++i) {
       const index_type ra = std::min(a.end + i, a.take.frames() - 1);
       const index_type rb = std::max<index_type>(b.begin - frames + i, 0);
-      const double s = double(i + 1) / double(frames + 1), w = s * s * s * (10 - 15 * s + 6 * s * s);
+      const double w = detail::fade_weight(i, frames);
       for (index_type col = 0; col < out.cols(); ++col)
         out(i, col) = Real((1 - w) * double(a.take.data()(ra, col)) + w * double(b.take.data()(rb, col)));
     }
