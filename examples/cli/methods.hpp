@@ -14,16 +14,12 @@
 #include <gapless/interp.hpp>
 
 #include "cli.hpp"
+#include "common/split.hpp"
 
 namespace gapless::cli {
 
-inline std::vector<std::string> split_names(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream in(list);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+/// Marker or method names from a comma-separated option value.
+inline std::vector<std::string> split_names(const std::string& list) { return gapless::examples::split_list(list); }
 
 /// Calls `fn` with the method named `name` (`donors` for pattern, rigid and affine).
 template <class Fn>

@@ -7,19 +7,12 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
-namespace gapless::examples {
+#include "common/split.hpp"
 
-inline std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+namespace gapless::examples {
 
 struct accuracy_args {
   std::filesystem::path dir;
