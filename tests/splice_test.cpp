@@ -451,4 +451,45 @@ TEST_CASE("hand and trunk markers: by name, then by how much they move") {
   wrists.rename_marker(5, "LWRA");
   wrists.rename_marker(6, "RWRA");
   CHECK(splice::hand_markers(wrists) == std::vector<index_type>{5, 6});
+  // Model outputs stored as points are not markers; a subject prefix is not part of the name.
+  wrists.rename_marker(7, "RWristAngles");
+  wrists.rename_marker(0, "Fingers2a:LIHAND");
+  CHECK(splice::hand_markers(wrists) == std::vector<index_type>{0});
+  wrists.rename_marker(0, "C7");
+  CHECK(splice::hand_markers(wrists) == std::vector<index_type>{5, 6});
+}
+
+TEST_CASE("find_sign_boundaries: hands that move without rising are all sign") {
+  // The hands slide 300 mm sideways and back at one height (a wheelchair push, a table
+  // wipe): no lift to cut at, so the sign is the whole movement.
+  clip<double> c({"RHAND", "C7"}, 200, time_base{100.0, 1});
+  for (index_type r = 0; r < 200; ++r) {
+    const double s = std::clamp(double(r - 50) / 100.0, 0.0, 1.0);
+    c.set_position(r, 0, Eigen::Vector3d(200 + 300 * std::sin(std::numbers::pi * s), 150, 800));
+    c.set_position(r, 1, Eigen::Vector3d(0, 0, 1450));
+  }
+  const auto b = splice::find_sign_boundaries(c);
+  CHECK(b.begin == b.movement_begin);
+  CHECK(b.end == b.movement_end);
+  CHECK(b.end - b.begin > 80);
+  CHECK(b.notes.back().find("no lift to cut at") != std::string::npos);
+}
+
+TEST_CASE("find_sign_boundaries: one sweep up and down, with no stillness at the top, is all sign") {
+  // The hands rise and fall in one sweep, turning at the top without holding there: the only
+  // speed minimum inside is that instant, too short for a sign, so the sign is the whole time
+  // in signing space.
+  clip<double> c({"RHAND", "C7"}, 200, time_base{100.0, 1});
+  for (index_type r = 0; r < 200; ++r) {
+    const double s = std::clamp(double(r - 50) / 100.0, 0.0, 1.0), up = std::sin(std::numbers::pi * s);
+    c.set_position(r, 0, Eigen::Vector3d(200, 150, 800 + 400 * up * up));
+    c.set_position(r, 1, Eigen::Vector3d(0, 0, 1450));
+  }
+  const auto b = splice::find_sign_boundaries(c);
+  for (const auto& n : b.notes) MESSAGE(n);
+  CHECK(b.end - b.begin >= 10);
+  CHECK(b.notes.back().find("whole time in signing space") != std::string::npos);
+  // Lifted ≥ 0.3 of 400 mm: sin² ≥ 0.3, s ∈ [0.185, 0.815], rows 68 … 131.
+  CHECK(std::abs(b.begin - 69) <= 2);
+  CHECK(std::abs(b.end - 132) <= 2);
 }

@@ -53,6 +53,9 @@ struct boundary_options {
   /// The hands are in signing space when lifted at least this fraction of their highest
   /// lift above the rest height (rule hand_speed; and signing_space without a `space`).
   double space_fraction = 0.3;
+  /// A take whose hands rise less than this above rest has no lift to cut at: the sign is the
+  /// whole movement.
+  double min_lift_mm = 50.0;
   /// The signing-space box of rule signing_space; without it, the box is "above
   /// rest + space_fraction × lift".
   std::optional<box> space;
@@ -161,6 +164,13 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
   for (index_type r = onset; r <= offset; ++r)
     if (std::isfinite(h[std::size_t(r)])) lift = std::max(lift, h[std::size_t(r)] - out.rest_height_mm);
   out.peak_lift_mm = lift;
+  if (lift < o.min_lift_mm && !(o.rule == boundary_rule::signing_space && o.space)) {
+    out.begin = onset;
+    out.end = offset + 1;
+    out.notes.push_back("the hands rise only " + detail::fixed(lift) + " mm above rest (less than " +
+                        detail::fixed(o.min_lift_mm) + " mm): no lift to cut at; the sign is the whole movement");
+    return out;
+  }
 
   auto inside = [&](index_type r) {
     if (o.rule == boundary_rule::signing_space && o.space) {
@@ -197,12 +207,22 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
                         " to " + detail::frame_text(take.frame_number(last_in)));
     return out;
   }
-  out.begin = detail::walk_to_minimum(s, first_in, last_in, +1);
-  index_type last = detail::walk_to_minimum(s, last_in, out.begin, -1);
-  out.end = last + 1;
   out.notes.push_back("hands " + space_text + " from " + detail::frame_text(take.frame_number(first_in)) + " to " +
                       detail::frame_text(take.frame_number(last_in)));
-  out.notes.push_back("sign: from the speed minimum ending the lift, " + detail::frame_text(take.frame_number(out.begin)) +
+  const index_type begin = detail::walk_to_minimum(s, first_in, last_in, +1);
+  const index_type last = detail::walk_to_minimum(s, last_in, begin, -1);
+  if (last - begin + 1 < std::max<index_type>(3, static_cast<index_type>(std::lround(0.1 * take.rate())))) {
+    // No stillness inside the signing space to end the lift at (one sweep up and down, as
+    // in a jump): the sign is the whole time in signing space.
+    out.begin = first_in;
+    out.end = last_in + 1;
+    out.notes.push_back("no speed minimum between the lift and the drop leaves a sign of 0.1 s or more; the sign is "
+                        "the whole time in signing space");
+    return out;
+  }
+  out.begin = begin;
+  out.end = last + 1;
+  out.notes.push_back("sign: from the speed minimum ending the lift, " + detail::frame_text(take.frame_number(begin)) +
                       ", to the one starting the drop, " + detail::frame_text(take.frame_number(last)));
   return out;
 }

@@ -78,17 +78,25 @@ std::vector<index_type> by_path_length(const clip<Real>& c, std::size_t count, b
 
 } // namespace detail
 
-/// The hand markers of a take, by name, when `names` is empty: markers whose name contains
-/// HAND (RHAND, LHAND of the thesis; LIHAND, ROHAND of Vicon's finger sets), else WR (wrist
-/// markers RWRA, LIWR, …); a take with neither gets the two markers with the longest path.
+/// The hand markers of a take, by name, when `names` is empty: markers whose name (after any
+/// "Subject:" prefix) contains HAND in at most 6 letters (RHAND, LHAND of the thesis; LIHAND,
+/// ROHAND of Vicon's finger sets), else WR in at most 5 (wrist markers RWRA, LIWR, …); a take
+/// with neither gets the two markers with the longest path.
 /// With `names` given, exactly those (throws naming a marker the take lacks).
 template <std::floating_point Real>
 std::vector<index_type> hand_markers(const clip<Real>& c, const std::vector<std::string>& names = {}) {
   if (!names.empty()) return detail::indices_of(c, names);
-  for (std::string_view key : {"HAND", "WR"}) {
+  // The name without a "Subject:" prefix; short names only, so that model outputs stored as
+  // points (LWristAngles, RHandPower) are not taken for markers.
+  auto label = [&](index_type m) {
+    const std::string& full = c.marker_name(m);
+    const auto colon = full.rfind(':');
+    return detail::upper(colon == std::string::npos ? full : full.substr(colon + 1));
+  };
+  for (const auto& [key, longest] : {std::pair<std::string_view, std::size_t>{"HAND", 6}, {"WR", 5}}) {
     std::vector<index_type> found;
     for (index_type m = 0; m < c.markers(); ++m)
-      if (detail::upper(c.marker_name(m)).find(key) != std::string::npos) found.push_back(m);
+      if (const std::string l = label(m); l.size() <= longest && l.find(key) != std::string::npos) found.push_back(m);
     if (!found.empty()) return found;
   }
   gapless::detail::expects(c.markers() > 0, [] { return std::string("hand_markers: the clip has no markers"); });
