@@ -26,6 +26,11 @@ if(TARGET gapless_c3d)
   target_link_libraries(gapless-fill-accuracy PRIVATE gapless_c3d)
 endif()
 
+# The synthetic signer (examples/synth/), for the demo and the tests.
+add_library(gapless_synth STATIC synth/signer.cpp)
+target_include_directories(gapless_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gapless_synth PUBLIC gapless::gapless)
+
 # Transition quality on the real recordings (docs/design/transitions.md).
 if(TARGET gapless_c3d)
   add_executable(gapless-transition-accuracy transition_accuracy/transition_accuracy.cpp)

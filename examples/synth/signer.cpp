@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: MIT
+#include "synth/signer.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace gapless::synth {
+
+namespace {
+
+using vec = Eigen::Vector3d;
+using rot = Eigen::Matrix3d;
+
+rot about(const vec& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+
+// Body measurements of a mid-sized adult (mm).
+constexpr double upper_arm = 290, forearm = 260, palm = 85;
+constexpr double finger_length[5] = {55, 75, 80, 75, 60}; // base knuckle to tip
+const vec shoulder_centre[2] = {vec(180, 0, 1420), vec(-180, 0, 1420)}; // right, left
+
+const char* const hand_names[14] = {"WRA", "WRB", "HAND", "THM1", "THM2", "THM3", "IDX1",
+                                    "IDX3", "MDL1", "MDL3", "RNG1", "RNG3", "PNK1", "PNK3"};
+
+/// The 14 hand markers of one arm. `side` = +1 right, −1 left (mirror in x).
+void arm_markers(const arm_pose& a, double side, Eigen::Matrix<double, 41, 3>& out, int first_row, int elbow_row) {
+  const vec shoulder = shoulder_centre[side > 0 ? 0 : 1];
+  // Shoulder: flexion about x (forward raise), abduction about y (sideways, mirrored),
+  // rotation about the arm's own axis.
+  const rot r_shoulder = about(vec::UnitX(), a.shoulder_flexion) * about(vec::UnitY(), side * a.shoulder_abduction) *
+                         about(vec::UnitZ(), side * a.shoulder_rotation);
+  const vec elbow = shoulder + r_shoulder * vec(0, 0, -upper_arm);
+  // Elbow flexion brings the forearm forward (about x in the upper arm's frame).
+  const rot r_elbow = r_shoulder * about(vec::UnitX(), a.elbow_flexion);
+  // Forearm pronation about its own axis; the rest palm faces the thigh (−x for the right).
+  const rot r_forearm = r_elbow * about(vec::UnitZ(), side * a.pronation);
+  const vec wrist = elbow + r_forearm * vec(0, 0, -forearm);
+  const rot r_hand = r_forearm * about(vec::UnitY(), side * a.wrist_flexion) * about(vec::UnitX(), a.wrist_deviation);
+  auto in_hand = [&](const vec& local) { return vec(wrist + r_hand * local); };
+  // Local hand frame at rest: −z along the fingers, +x outward (away from the thigh, for the
+  // right hand), +y forward (thumb side).
+  const double s = side;
+  vec pos[14];
+  pos[0] = in_hand(vec(0, 30, 0));                  // WRA, thumb side of the wrist
+  pos[1] = in_hand(vec(0, -30, 0));                 // WRB, little-finger side
+  pos[2] = in_hand(vec(s * 15, 0, -palm * 0.6));    // HAND, back of the hand
+  // Fingers: base knuckles across the end of the palm; tips after a curl of up to ~100°.
+  const double spread[5] = {35, 25, 8, -10, -26};   // y of each finger's base (thumb separate)
+  for (int f = 0; f < 5; ++f) {
+    const double curl = a.curl[static_cast<std::size_t>(f)] * 1.75;
+    if (f == 0) {
+      // Thumb: from the base of the palm, pointing forward and down; THM1 base, THM2 middle, THM3 tip.
+      const vec base(0, 35, -25);
+      const vec direction = about(vec::UnitX(), 0.6 - curl * 0.6) * vec(0, 0.5, -0.85);
+      const vec across = about(vec::UnitZ(), -s * curl * 0.8) * direction;
+      pos[3] = in_hand(base);
+      pos[4] = in_hand(base + across * finger_length[0] * 0.5);
+      pos[5] = in_hand(base + across * finger_length[0]);
+      continue;
+    }
+    const vec base(0, spread[f], -palm);
+    // Curling bends the finger towards the palm (−x for the right hand), about y.
+    const vec tip_direction = about(vec::UnitY(), -s * curl) * vec(0, 0, -1);
+    const int row = 6 + 2 * (f - 1);
+    pos[row] = in_hand(base + vec(s * 8, 0, 0));
+    pos[row + 1] = in_hand(base + tip_direction * finger_length[f]);
+  }
+  for (int i = 0; i < 14; ++i) out.row(first_row + i) = pos[i].transpose();
+  out.row(elbow_row) = (elbow + r_shoulder * vec(0, -30, 0)).transpose(); // on the back of the elbow
+}
+
+} // namespace
+
+const std::vector<std::string>& marker_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n{"LFHD", "RFHD", "BHD", "JAW", "C7", "T10", "CLAV", "STRN", "RBAK", "LSHO", "RSHO", "LELB", "RELB"};
+    for (const char* side : {"R", "L"})
+      for (const char* h : hand_names) n.push_back(std::string(side) + h);
+    return n;
+  }();
+  return names;
+}
+
+Eigen::Matrix<double, 41, 3> markers_of(const pose& p) {
+  Eigen::Matrix<double, 41, 3> out;
+  // Head about a neck joint above C7.
+  const vec neck(0, 0, 1500);
+  const rot r_head = about(vec::UnitZ(), p.head_turn) * about(vec::UnitX(), -p.head_nod); // chin down: face turns down
+  out.row(0) = (neck + r_head * vec(-60, 90, 160)).transpose(); // LFHD
+  out.row(1) = (neck + r_head * vec(60, 90, 160)).transpose();  // RFHD
+  out.row(2) = (neck + r_head * vec(0, -90, 150)).transpose();  // BHD
+  out.row(3) = (neck + r_head * about(vec::UnitX(), -0.25 * p.jaw_open) * vec(0, 100, 40)).transpose(); // JAW
+  // Trunk: still (the signer stands).
+  out.row(4) = vec(0, -60, 1460).transpose();   // C7
+  out.row(5) = vec(0, -110, 1250).transpose();  // T10
+  out.row(6) = vec(0, 60, 1410).transpose();    // CLAV
+  out.row(7) = vec(0, 95, 1260).transpose();    // STRN
+  out.row(8) = vec(70, -105, 1330).transpose(); // RBAK
+  out.row(9) = (shoulder_centre[1] + vec(0, 0, 40)).transpose(); // LSHO, on top of the shoulder
+  out.row(10) = (shoulder_centre[0] + vec(0, 0, 40)).transpose(); // RSHO
+  arm_markers(p.right, +1, out, 13, 12);
+  arm_markers(p.left, -1, out, 27, 11);
+  return out;
+}
+
+namespace {
+
+double lerp(double a, double b, double w) { return a + (b - a) * w; }
+
+arm_pose blend(const arm_pose& a, const arm_pose& b, double w) {
+  arm_pose out;
+  out.shoulder_flexion = lerp(a.shoulder_flexion, b.shoulder_flexion, w);
+  out.shoulder_abduction = lerp(a.shoulder_abduction, b.shoulder_abduction, w);
+  out.shoulder_rotation = lerp(a.shoulder_rotation, b.shoulder_rotation, w);
+  out.elbow_flexion = lerp(a.elbow_flexion, b.elbow_flexion, w);
+  out.pronation = lerp(a.pronation, b.pronation, w);
+  out.wrist_flexion = lerp(a.wrist_flexion, b.wrist_flexion, w);
+  out.wrist_deviation = lerp(a.wrist_deviation, b.wrist_deviation, w);
+  for (std::size_t f = 0; f < 5; ++f) out.curl[f] = lerp(a.curl[f], b.curl[f], w);
+  return out;
+}
+
+pose blend(const pose& a, const pose& b, double w) {
+  return {blend(a.right, b.right, w), blend(a.left, b.left, w), lerp(a.head_turn, b.head_turn, w),
+          lerp(a.head_nod, b.head_nod, w), lerp(a.jaw_open, b.jaw_open, w)};
+}
+
+} // namespace
+
+clip<double> animate(const std::vector<keyframe>& keys, double rate_hz) {
+  if (keys.empty()) throw std::invalid_argument("synth::animate: no keyframes");
+  if (!(rate_hz > 0)) throw std::invalid_argument("synth::animate: rate " + std::to_string(rate_hz) + " Hz is not positive");
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (!(keys[i].seconds > keys[i - 1].seconds))
+      throw std::invalid_argument("synth::animate: keyframe " + std::to_string(i) + " at " +
+                                  std::to_string(keys[i].seconds) + " s is not after the one before it");
+  const auto frames = static_cast<index_type>(std::lround(keys.back().seconds * rate_hz)) + 1;
+  clip<double> out(marker_names(), frames, time_base{rate_hz, 1});
+  std::size_t k = 0;
+  for (index_type r = 0; r < frames; ++r) {
+    const double t = double(r) / rate_hz;
+    while (k + 1 < keys.size() && keys[k + 1].seconds <= t) ++k;
+    pose p = keys[k].at;
+    if (k + 1 < keys.size() && t > keys[k].seconds) {
+      const double s = (t - keys[k].seconds) / (keys[k + 1].seconds - keys[k].seconds);
+      p = blend(keys[k].at, keys[k + 1].at, s * s * s * (10 - 15 * s + 6 * s * s));
+    }
+    const auto m = markers_of(p);
+    for (index_type i = 0; i < 41; ++i) out.set_position(r, i, m.row(i).transpose());
+  }
+  return out;
+}
+
+} // namespace gapless::synth
