@@ -4,6 +4,7 @@
 // should, mirror symmetry, and keyframe animation along minimum-jerk profiles.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
