@@ -107,9 +107,11 @@ void add_splice(CLI::App& app) {
       signs.push_back(splice::trim(rec.points, b, rec.points.frames()));
     }
     const auto hands = split_names(o->bounds.hands);
+    // The takes' own hand movements, which the arch ratio and the Fitts law learn from.
+    const auto moves = natural_movements(signs, hands);
     transition_settings ts{.context = o->context, .arch_ratio = o->arch, .rigid = o->rigid};
     if (arch->count() == 0 && (o->method == "arched" || o->method == "minimum-jerk-via")) {
-      ts.arch_ratio = splice::fit_arch_ratio(natural_movements(signs, hands));
+      ts.arch_ratio = splice::fit_arch_ratio(moves);
       std::cout << "arch ratio " << std::setprecision(3) << ts.arch_ratio << " (median of the takes' movements)\n";
     }
     splice::concatenate_options co;
@@ -127,7 +129,6 @@ void add_splice(CLI::App& app) {
     else if (o->duration == "fixed") s = run(splice::duration::fixed{});
     else if (o->duration == "distance") s = run(splice::duration::distance_rate{});
     else {
-      const auto moves = natural_movements(signs, hands);
       if (moves.size() < 3)
         throw usage_error("--duration fitts: the takes have " + std::to_string(moves.size()) +
                           " hand movements; need 3 to fit the law (use --duration distance)");

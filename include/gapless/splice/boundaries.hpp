@@ -77,13 +77,6 @@ namespace detail {
 
 inline std::string frame_text(long frame) { return "frame " + std::to_string(frame); }
 
-inline double median(std::vector<double> v) {
-  std::erase_if(v, [](double x) { return !std::isfinite(x); });
-  if (v.empty()) return std::nan("");
-  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 /// From `from`, walks in direction `step` (±1) through a rise, if any, then down the fall to
 /// the local minimum of `s`; stops at `limit`.
 inline index_type walk_to_minimum(const std::vector<double>& s, index_type from, index_type limit, index_type step) {

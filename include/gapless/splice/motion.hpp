@@ -48,6 +48,14 @@ inline std::string fixed(double v, int digits = 1) {
   return buffer;
 }
 
+/// The median of the finite values of `v` (the upper one of an even count); NaN for none.
+inline double median(std::vector<double> v) {
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 inline std::string upper(std::string_view s) {
   std::string out(s);
   for (char& ch : out) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));

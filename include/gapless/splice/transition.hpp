@@ -279,9 +279,7 @@ inline double fit_arch_ratio(const std::vector<movement>& moves) {
   std::vector<double> ratios;
   for (const auto& mv : moves)
     if (mv.distance_mm > 0) ratios.push_back(mv.arch_mm / mv.distance_mm);
-  if (ratios.empty()) return 0;
-  std::nth_element(ratios.begin(), ratios.begin() + std::ptrdiff_t(ratios.size() / 2), ratios.end());
-  return ratios[ratios.size() / 2];
+  return ratios.empty() ? 0.0 : detail::median(std::move(ratios));
 }
 
 } // namespace gapless::splice
