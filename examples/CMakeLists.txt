@@ -27,7 +27,7 @@ if(TARGET gapless_c3d)
 endif()
 
 # The synthetic signer (examples/synth/), for the demo and the tests.
-add_library(gapless_synth STATIC synth/signer.cpp)
+add_library(gapless_synth STATIC synth/signer.cpp synth/vocabulary.cpp synth/takes.cpp)
 target_include_directories(gapless_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gapless_synth PUBLIC gapless::gapless)
 
