@@ -93,13 +93,22 @@ TEST_CASE("synth takes: rest to rest, the parts where they should be, transition
   CHECK(transition_speed > mean_speed(c, "RHAND", t.parts[0].begin, t.parts[0].end));
   CHECK(transition_speed > mean_speed(c, "RHAND", t.parts[2].begin, t.parts[2].end));
 
-  // Every natural pair: its transition is faster than both its signs.
+  // Every natural pair: its transition is faster than both its signs, and no hand moves
+  // faster than a fast signer's, 4.5 m/s (a hand that leaves the sentence early drops at its
+  // own pace instead of in the transition's 0.3 s).
   for (const auto& [noun, adjective] : synth::natural_pairs()) {
     const auto n = synth::perform({noun, adjective}, 3);
     INFO(n.name);
     const double s = mean_speed(n.truth, "RHAND", n.parts[1].begin - 1, n.parts[1].end + 1);
     CHECK(s > mean_speed(n.truth, "RHAND", n.parts[0].begin, n.parts[0].end));
     CHECK(s > mean_speed(n.truth, "RHAND", n.parts[2].begin, n.parts[2].end));
+    for (const char* hand : {"RHAND", "LHAND"}) {
+      const index_type m = n.truth.marker_index(hand);
+      double peak = 0;
+      for (index_type r = 1; r < n.truth.frames(); ++r)
+        peak = std::max(peak, (n.truth.position(r, m) - n.truth.position(r - 1, m)).norm() * n.truth.rate());
+      CHECK(peak < 4500);
+    }
   }
 }
 

@@ -116,6 +116,20 @@ TEST_CASE("synth: animation reaches every keyframe, still, along minimum-jerk pr
   const double half_way = (c.position(31, hand) - c.position(29, hand)).norm();
   CHECK(at_key < 0.05);
   CHECK(half_way > 10);
+  // A keyframe that leaves the left arm free: the left moves from the keyframe before to the
+  // one after that hold it, in one smooth movement through the free keyframe's time.
+  pose raised_left;
+  raised_left.left = signing_pose().right;
+  const std::vector<synth::keyframe> free_left{{0.0, raised_left}, {0.5, pose{}, true, false, true}, {1.0, pose{}}};
+  const auto f = synth::animate(free_left, 100.0);
+  const index_type left_hand = f.marker_index("LHAND");
+  const Eigen::Vector3d rest_left = synth::markers_of(pose{}).row(left_hand).transpose();
+  const Eigen::Vector3d raised_at = synth::markers_of(raised_left).row(left_hand).transpose();
+  const double span = (rest_left - raised_at).norm();
+  CHECK((f.position(50, left_hand) - rest_left).norm() > 0.2 * span);
+  CHECK((f.position(50, left_hand) - raised_at).norm() > 0.2 * span);
+  CHECK((f.position(51, left_hand) - f.position(49, left_hand)).norm() > 5); // still moving
+  CHECK_THROWS_WITH_AS(synth::animate({{0.0, pose{}, true, false, true}}), doctest::Contains("left arm"), std::invalid_argument);
   CHECK_THROWS_AS(synth::animate({{0.5, pose{}}, {0.2, pose{}}}), std::invalid_argument);
   CHECK_THROWS_AS(synth::animate({}), std::invalid_argument);
   CHECK_THROWS_AS(synth::animate(keys, 0.0), std::invalid_argument);

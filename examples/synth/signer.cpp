@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -122,9 +123,25 @@ arm_pose blend(const arm_pose& a, const arm_pose& b, double w) {
   return out;
 }
 
-pose blend(const pose& a, const pose& b, double w) {
-  return {blend(a.right, b.right, w), blend(a.left, b.left, w), lerp(a.head_turn, b.head_turn, w),
-          lerp(a.head_nod, b.head_nod, w), lerp(a.jaw_open, b.jaw_open, w)};
+double blend(double a, double b, double w) { return lerp(a, b, w); }
+
+double minimum_jerk(double s) { return s * s * s * (10 - 15 * s + 6 * s * s); }
+
+/// One part of the body along its keyframes: the blend of the two keyframes holding it that
+/// bracket `t`.
+template <class Part, class Holds>
+Part part_at(const std::vector<keyframe>& keys, double t, Part pose::*part, Holds holds) {
+  const keyframe* before = nullptr;
+  const keyframe* after = nullptr;
+  for (const auto& k : keys) {
+    if (!holds(k)) continue;
+    if (k.seconds <= t) before = &k;
+    else if (!after) after = &k;
+  }
+  if (!before) return after->at.*part;
+  if (!after) return before->at.*part;
+  const double w = minimum_jerk((t - before->seconds) / (after->seconds - before->seconds));
+  return blend(before->at.*part, after->at.*part, w);
 }
 
 } // namespace
@@ -136,17 +153,22 @@ clip<double> animate(const std::vector<keyframe>& keys, double rate_hz) {
     if (!(keys[i].seconds > keys[i - 1].seconds))
       throw std::invalid_argument("synth::animate: keyframe " + std::to_string(i) + " at " +
                                   std::to_string(keys[i].seconds) + " s is not after the one before it");
+  const auto holds_right = [](const keyframe& k) { return k.right; };
+  const auto holds_left = [](const keyframe& k) { return k.left; };
+  const auto holds_head = [](const keyframe& k) { return k.head; };
+  for (const auto& [part, holds] : {std::pair{"right arm", +holds_right}, {"left arm", +holds_left}, {"head", +holds_head}})
+    if (std::none_of(keys.begin(), keys.end(), holds))
+      throw std::invalid_argument(std::string("synth::animate: no keyframe holds the ") + part);
   const auto frames = static_cast<index_type>(std::lround(keys.back().seconds * rate_hz)) + 1;
   clip<double> out(marker_names(), frames, time_base{rate_hz, 1});
-  std::size_t k = 0;
   for (index_type r = 0; r < frames; ++r) {
     const double t = double(r) / rate_hz;
-    while (k + 1 < keys.size() && keys[k + 1].seconds <= t) ++k;
-    pose p = keys[k].at;
-    if (k + 1 < keys.size() && t > keys[k].seconds) {
-      const double s = (t - keys[k].seconds) / (keys[k + 1].seconds - keys[k].seconds);
-      p = blend(keys[k].at, keys[k + 1].at, s * s * s * (10 - 15 * s + 6 * s * s));
-    }
+    pose p;
+    p.right = part_at(keys, t, &pose::right, holds_right);
+    p.left = part_at(keys, t, &pose::left, holds_left);
+    p.head_turn = part_at(keys, t, &pose::head_turn, holds_head);
+    p.head_nod = part_at(keys, t, &pose::head_nod, holds_head);
+    p.jaw_open = part_at(keys, t, &pose::jaw_open, holds_head);
     const auto m = markers_of(p);
     for (index_type i = 0; i < 41; ++i) out.set_position(r, i, m.row(i).transpose());
   }

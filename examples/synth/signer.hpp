@@ -37,10 +37,13 @@ struct pose {
   double jaw_open = 0;  ///< 0 closed … 1 open (mm-scale drop of the chin marker)
 };
 
-/// A pose at a time (seconds from the start of the take).
+/// A pose at a time (seconds from the start of the take). A keyframe may leave a part of the
+/// body free (`right`, `left`, `head` false): that part then moves from the keyframe before
+/// to the one after that hold it, as a hand that drops to rest while the other signs on.
 struct keyframe {
   double seconds = 0;
   pose at;
+  bool right = true, left = true, head = true;
 };
 
 /// The 41 marker names, in the clip's order: LFHD, RFHD, BHD, JAW, C7, T10, CLAV, STRN, RBAK,
@@ -51,10 +54,11 @@ const std::vector<std::string>& marker_names();
 /// The markers' positions (41 × 3, row per marker) of the model in `p`.
 Eigen::Matrix<double, 41, 3> markers_of(const pose& p);
 
-/// A take at `rate_hz` from keyframes sorted by time: every joint angle moves from one
-/// keyframe to the next along the minimum-jerk profile 10s³ − 15s⁴ + 6s⁵ (still at every
-/// keyframe), and holds before the first and after the last. Frames cover [0, last keyframe].
-/// Throws on no keyframes, unsorted times or a rate that is not positive.
+/// A take at `rate_hz` from keyframes sorted by time: every joint angle of each part (right
+/// arm, left arm, head and jaw) moves from one keyframe holding that part to the next along
+/// the minimum-jerk profile 10s³ − 15s⁴ + 6s⁵ (still at every such keyframe), and holds
+/// before the first and after the last. Frames cover [0, last keyframe]. Throws on no
+/// keyframes, unsorted times, a part no keyframe holds, or a rate that is not positive.
 clip<double> animate(const std::vector<keyframe>& keys, double rate_hz = 100.0);
 
 } // namespace gapless::synth

@@ -152,6 +152,7 @@ take perform(const std::vector<std::string>& signs, std::uint64_t seed, const ti
   struct span {
     std::string what;
     double begin_s, end_s;
+    bool left = false; ///< a sign of both hands
   };
   std::vector<span> spans;
   double t = timing.rest_seconds;
@@ -173,7 +174,17 @@ take perform(const std::vector<std::string>& signs, std::uint64_t seed, const ti
       keys.push_back({start + k.seconds, previous});
     }
     t = keys.back().seconds;
-    spans.push_back({def.name, start, t});
+    spans.push_back({def.name, start, t, def.keys.front().left.has_value()});
+  }
+  // The other hand joins or leaves at its own pace: dropping to rest after a sign of both
+  // hands, or rising before one, it takes a rise's time and is free of the keys it passes.
+  for (std::size_t j = 1; j + 1 < spans.size(); j += 2) {
+    const span &before = spans[j - 1], &transition = spans[j], &after = spans[j + 1];
+    if (before.left == after.left) continue;
+    const double from = before.left ? transition.begin_s : transition.end_s - timing.rise_seconds * tempo;
+    const double to = before.left ? transition.begin_s + timing.rise_seconds * tempo : transition.end_s;
+    for (auto& k : keys)
+      if (k.seconds > from && k.seconds < to) k.left = false;
   }
   t += timing.rise_seconds * tempo;
   keys.push_back({t, pose{}});

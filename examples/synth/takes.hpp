@@ -31,7 +31,7 @@ private:
 /// How a take is timed and how much each performance varies.
 struct timing_options {
   double rest_seconds = 0.6;   ///< still at rest before the first and after the last movement
-  double rise_seconds = 0.55;  ///< rest → first sign, last sign → rest
+  double rise_seconds = 0.8;   ///< rest → first sign, last sign → rest
   /// Natural transitions follow a Fitts law on the hands' travel D (mm):
   /// T = a + b log2(1 + D / c), 0.3 s for the thesis's 200 mm at these defaults.
   double transition_a_s = 0.08, transition_b_s = 0.05, transition_c_mm = 10;
