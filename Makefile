@@ -1,5 +1,5 @@
 # gapless — the two Quick start commands and a few helpers.
-#   make demo    build the CLI; report, fill (makima, then auto), denoise and clean a clip the demo generates itself
+#   make demo    build the CLI; synthesise takes, repair, segment, splice and compare them (gapless demo)
 #   make test    build and run every test, in release and under ASan/UBSan
 #   make bench   build and run the benchmarks (Google Benchmark)
 JOBS ?= 2
@@ -13,15 +13,8 @@ DEMO_DIR ?= demo-output
 demo:
 	@.ci/ensure-packages $(BUILD_PACKAGES)
 	cmake --preset release -DGAPLESS_BUILD_TESTS=OFF >/dev/null
-	cmake --build --preset release -j$(JOBS) --target gapless-cli gapless-demo-clip
-	@mkdir -p $(DEMO_DIR)
-	build/release/examples/gapless-demo-clip $(DEMO_DIR)/raw.c3d
-	build/release/examples/gapless info $(DEMO_DIR)/raw.c3d
-	build/release/examples/gapless fill --method makima --max-gap 60 $(DEMO_DIR)/raw.c3d $(DEMO_DIR)/filled.c3d
-	build/release/examples/gapless info $(DEMO_DIR)/filled.c3d
-	build/release/examples/gapless filter --despike --lowpass 6 $(DEMO_DIR)/filled.c3d $(DEMO_DIR)/denoised.c3d
-	build/release/examples/gapless fill --method auto --list $(DEMO_DIR)/raw.c3d $(DEMO_DIR)/auto.c3d
-	build/release/examples/gapless clean $(DEMO_DIR)/raw.c3d $(DEMO_DIR)/clean.c3d
+	cmake --build --preset release -j$(JOBS) --target gapless-cli
+	build/release/examples/gapless demo $(DEMO_DIR)
 
 test: test-release test-asan
 

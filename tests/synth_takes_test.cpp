@@ -12,6 +12,7 @@
 #include <numbers>
 #include <set>
 
+#include <gapless/interp.hpp>
 #include <gapless/splice.hpp>
 
 #include "synth/takes.hpp"
@@ -194,4 +195,25 @@ TEST_CASE("synth takes: the library finds each isolated sign where the signer si
     CHECK(std::abs(b.begin - t.parts[0].begin) <= 5);
     CHECK(std::abs(b.end - t.parts[0].end) <= 5);
   }
+}
+
+TEST_CASE("synth takes: splicing a sign of both hands to one of one hand, the dropping hand does not set the length") {
+  const auto cat = synth::perform({"cat"}, 5), black = synth::perform({"black"}, 6);
+  const std::vector<splice::sign<double>> signs{
+      splice::trim(cat.truth, splice::find_sign_boundaries(cat.truth), cat.truth.frames()),
+      splice::trim(black.truth, splice::find_sign_boundaries(black.truth), black.truth.frames())};
+  const auto s = splice::concatenate(std::span<const splice::sign<double>>(signs), splice::interpolated<interp::cubic_spline<double>>{},
+                                     splice::duration::distance_rate{});
+  const index_type hand = cat.truth.marker_index("RHAND");
+  const double right_travel = (signs[0].take.position(signs[0].end - 1, hand) - signs[1].take.position(signs[1].begin, hand)).norm();
+  REQUIRE(s.parts.size() == 3);
+  CHECK(s.parts[1].end - s.parts[1].begin == doctest::Approx(30 * right_travel / 200).epsilon(0.05));
+  CHECK(s.notes[0].find("LHAND resting at one end, not counted") != std::string::npos);
+  // Every hand counts when asked: the left hand's drop to the thigh sets a much longer one.
+  splice::concatenate_options every_hand;
+  every_hand.resting_lift_mm = 0;
+  const auto longer = splice::concatenate(std::span<const splice::sign<double>>(signs),
+                                          splice::interpolated<interp::cubic_spline<double>>{},
+                                          splice::duration::distance_rate{}, every_hand);
+  CHECK(longer.parts[1].end - longer.parts[1].begin > 2 * (s.parts[1].end - s.parts[1].begin));
 }

@@ -18,17 +18,16 @@
 #include <gapless/filter.hpp>
 #include <gapless/geometry.hpp>
 
+#include "clean.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
 
 namespace gapless::cli {
 
-namespace {
-
 using json = nlohmann::json;
 
 /// Every option of `gapless clean`, with its default.
-json default_config() {
+json default_clean_config() {
   return json::parse(R"({
   "relabel": {"enabled": true, "max_pair_distance_mm": 600, "swap_ratio": 0.2, "min_jump_mm": 8,
               "noise_factor": 5, "duplicate_mm": 4, "duplicate_fraction": 0.15},
@@ -41,6 +40,8 @@ json default_config() {
   "heading": {"enabled": false, "angle_deg": null, "left": "LSHO", "right": "RSHO"}
 })");
 }
+
+namespace {
 
 /// `user` laid over `defaults`, refusing keys the defaults do not have (a typo is an error,
 /// not a silently ignored option). Arrays and nulls are replaced whole.
@@ -69,13 +70,15 @@ Eigen::Vector3d vector3(const json& j, const std::string& where) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
-void run_clean(const std::string& in, const std::string& out, const json& config) {
-  refuse_to_overwrite(in, out);
-  auto rec = load(in);
+} // namespace
+
+json clean_config(const json& user) { return merged(default_clean_config(), user, ""); }
+
+c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostream& log) {
   clip<double>& c = rec.points;
   const auto before = report_gaps(c);
-  std::cout << "input: " << c.markers() << " markers, " << c.frames() << " frames at " << c.rate() << " Hz; "
-            << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
+  log << "input: " << c.markers() << " markers, " << c.frames() << " frames at " << c.rate() << " Hz; "
+       << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
 
   if (const auto& r = config["relabel"]; get<bool>(r, "enabled", "relabel")) {
     const fill::relabel_options o{.max_pair_distance_mm = get<double>(r, "max_pair_distance_mm", "relabel"),
@@ -85,9 +88,9 @@ void run_clean(const std::string& in, const std::string& out, const json& config
                                   .duplicate_fraction = get<double>(r, "duplicate_fraction", "relabel"),
                                   .duplicate_mm = get<double>(r, "duplicate_mm", "relabel")};
     auto result = fill::repair_labels(c, o);
-    std::cout << "[relabel] " << result.changes.size() << " changes\n";
+    log << "[relabel] " << result.changes.size() << " changes\n";
     for (const auto& ch : result.changes)
-      std::cout << "  " << (ch.what == fill::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
+      log << "  " << (ch.what == fill::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
                 << (ch.what == fill::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
                 << (ch.what == fill::label_change::kind::swap ? "" : ")") << " frames " << c.frame_number(ch.begin) << "-"
                 << c.frame_number(ch.end - 1) << '\n';
@@ -101,8 +104,8 @@ void run_clean(const std::string& in, const std::string& out, const json& config
                                .min_valid_samples = get<index_type>(f, "min_valid_samples", "fill")};
     auto result = with_method(get<std::string>(f, "method", "fill"), get<std::vector<std::string>>(f, "donors", "fill"),
                               [&](const auto& method) { return fill_gaps(c, method, o); });
-    std::cout << "[fill] ";
-    print_fill_report(std::cout, c, result.report, false);
+    log << "[fill] ";
+    print_fill_report(log, c, result.report, false);
     c = std::move(result.filled);
   }
   if (const auto& d = config["despike"]; get<bool>(d, "enabled", "despike")) {
@@ -114,15 +117,15 @@ void run_clean(const std::string& in, const std::string& out, const json& config
       result = filter::remove_spikes(c);
     else
       throw usage_error("config: \"despike.method\" must be hampel or local-cubic, got \"" + method + "\"");
-    std::cout << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
+    log << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
     c = std::move(result.filtered);
   }
   if (const auto& l = config["lowpass"]; get<bool>(l, "enabled", "lowpass")) {
     const auto cutoff = get<double>(l, "cutoff_hz", "lowpass");
     const auto lowpass = filter::butterworth_lowpass<double>(get<int>(l, "order", "lowpass"), cutoff, c.rate());
     auto result = filter::filtfilt(c, lowpass, padding_of(get<std::string>(l, "padding", "lowpass")));
-    std::cout << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
-              << result.report.skipped.size() << " too short, left as they were\n";
+    log << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
+         << result.report.skipped.size() << " too short, left as they were\n";
     c = std::move(result.filtered);
   }
   const auto& virtuals = config["virtual_markers"];
@@ -138,8 +141,8 @@ void run_clean(const std::string& in, const std::string& out, const json& config
     if (v.contains("reference_frame")) vm.reference_row = get<long>(v, "reference_frame", where) - c.frame_number(0);
     if (v.contains("position")) vm.reference_position = vector3(v["position"], where + ".position");
     auto result = fill::add_virtual_marker(c, vm);
-    std::cout << "[virtual] " << vm.name << " from " << vm.donors.size() << " donors: " << result.missing_rows
-              << " frames without donors\n";
+    log << "[virtual] " << vm.name << " from " << vm.donors.size() << " donors: " << result.missing_rows
+         << " frames without donors\n";
     c = std::move(result.with_marker);
   }
   const auto& fl = config["floor"];
@@ -159,9 +162,9 @@ void run_clean(const std::string& in, const std::string& out, const json& config
     const double z0 = geometry::floor_height(c, floor);
     const double angle = heading ? geometry::heading_angle(c, *heading) : 0.0;
     c = geometry::transformed(c, geometry::floor_and_heading(c, floor, heading));
-    std::cout << "[floor/heading] floor was at z = " << std::fixed << std::setprecision(1) << z0 << " mm, heading "
-              << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y\n"
-              << std::defaultfloat;
+    log << "[floor/heading] floor was at z = " << std::fixed << std::setprecision(1) << z0 << " mm, heading "
+         << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y\n"
+         << std::defaultfloat << std::setprecision(6);
   }
   // The virtual markers get labels, descriptions, residuals (0: processed) and empty masks.
   const auto added = c.markers() - static_cast<index_type>(rec.labels.size());
@@ -178,13 +181,10 @@ void run_clean(const std::string& in, const std::string& out, const json& config
   }
   rec.labels = c.marker_names();
   const auto after = report_gaps(c);
-  std::cout << "output: " << c.markers() << " markers; " << after.total_gaps() << " gaps, " << after.total_missing()
-            << " missing marker-frames\n";
-  save(rec, in, out);
-  std::cout << "wrote " << out << '\n';
+  log << "output: " << c.markers() << " markers; " << after.total_gaps() << " gaps, " << after.total_missing()
+       << " missing marker-frames\n";
+  return rec;
 }
-
-} // namespace
 
 void add_clean(CLI::App& app) {
   struct options {
@@ -200,23 +200,24 @@ void add_clean(CLI::App& app) {
   sub->add_option("OUT", o->out, "C3D file to write (never the input)");
   sub->callback([o] {
     if (o->print_config) {
-      std::cout << default_config().dump(2) << '\n';
+      std::cout << default_clean_config().dump(2) << '\n';
       return;
     }
     if (o->in.empty() || o->out.empty()) throw usage_error("clean needs IN.c3d and OUT.c3d");
-    json config = default_config();
+    json user = json::object();
     if (!o->config.empty()) {
       std::ifstream file(o->config);
       if (!file) throw usage_error("cannot read the config file " + o->config);
-      json user;
       try {
         user = json::parse(file);
       } catch (const json::exception& e) {
         throw usage_error("config " + o->config + " is not valid JSON: " + e.what());
       }
-      config = merged(config, user, "");
     }
-    run_clean(o->in, o->out, config);
+    refuse_to_overwrite(o->in, o->out);
+    const auto cleaned = clean_recording(load(o->in), clean_config(user), std::cout);
+    save(cleaned, o->in, o->out);
+    std::cout << "wrote " << o->out << '\n';
   });
 }
 

@@ -28,12 +28,16 @@ void add_clean(CLI::App& app);
 void add_segment(CLI::App& app);
 void add_splice(CLI::App& app);
 void add_compare(CLI::App& app);
+void add_synth(CLI::App& app);
+void add_demo(CLI::App& app);
 
 /// Reads a C3D file; errors name the file.
 c3d::recording load(const std::filesystem::path& path);
 /// Throws usage_error when `out` is the file `in` (checked before any work is done, and again
 /// by `save`).
 void refuse_to_overwrite(const std::filesystem::path& in, const std::filesystem::path& out);
+/// A recording of `points` alone: residuals 0 (−1 at gaps), no camera masks, no analog data.
+c3d::recording recording_of(clip<double> points);
 /// Writes `rec` to `out`, refusing to overwrite `in` (the input is never overwritten).
 void save(const c3d::recording& rec, const std::filesystem::path& in, const std::filesystem::path& out);
 

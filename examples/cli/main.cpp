@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   gapless::cli::add_segment(app);
   gapless::cli::add_splice(app);
   gapless::cli::add_compare(app);
+  gapless::cli::add_synth(app);
+  gapless::cli::add_demo(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -40,6 +40,22 @@ splice::boundary_options boundary_settings::options(const clip<double>& take) co
   return o;
 }
 
+nlohmann::json sentence_json(const splice::sentence<double>& s, const std::vector<std::string>& takes,
+                             const std::vector<splice::sign<double>>& signs) {
+  nlohmann::json parts = nlohmann::json::array(), sources = nlohmann::json::array();
+  for (const auto& p : s.parts)
+    parts.push_back({{"kind", p.kind == splice::part_kind::sign ? "sign" : "transition"},
+                     {"index", p.index},
+                     {"first_frame", s.clip.frame_number(p.begin)},
+                     {"last_frame", s.clip.frame_number(p.end - 1)},
+                     {"frames", p.end - p.begin}});
+  for (const auto& f : s.sources)
+    sources.push_back(f.sign < 0 ? nlohmann::json(nullptr)
+                                 : nlohmann::json{{"take", takes[std::size_t(f.sign)]},
+                                                  {"frame", signs[std::size_t(f.sign)].take.frame_number(f.row)}});
+  return {{"rate_hz", s.clip.rate()}, {"parts", parts}, {"sources", sources}, {"notes", s.notes}};
+}
+
 void add_boundary_options(CLI::App& sub, boundary_settings& s) {
   sub.add_option("--rule", s.rule, "speed: hand speed with hysteresis; space: the signing-space rule of the thesis")
       ->check(CLI::IsMember({"speed", "space"}))

@@ -3,6 +3,7 @@
 // The sign-boundary options shared by `gapless segment` and `gapless splice`.
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,5 +25,11 @@ void add_boundary_options(CLI::App& sub, boundary_settings& s);
 
 /// The boundaries as JSON, in the take's frame numbers and rows.
 nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boundaries& b);
+
+/// A spliced sentence as JSON: its rate, parts (sign / transition, in its frame numbers), every
+/// frame's source (take file and frame, null in transitions) and the notes. `takes` names the
+/// files the `signs` came from.
+nlohmann::json sentence_json(const splice::sentence<double>& s, const std::vector<std::string>& takes,
+                             const std::vector<splice::sign<double>>& signs);
 
 } // namespace gapless::cli

@@ -23,19 +23,6 @@ namespace gapless::cli {
 
 namespace {
 
-c3d::recording recording_of(clip<double> points) {
-  c3d::recording rec;
-  rec.points = std::move(points);
-  rec.residuals = Eigen::MatrixXf::Zero(rec.points.frames(), rec.points.markers());
-  rec.camera_masks = c3d::camera_mask_matrix::Zero(rec.points.frames(), rec.points.markers());
-  for (index_type m = 0; m < rec.points.markers(); ++m)
-    for (index_type r = 0; r < rec.points.frames(); ++r)
-      if (rec.points.is_gap(r, m)) rec.residuals(r, m) = -1.0f;
-  rec.labels = rec.points.marker_names();
-  rec.descriptions.assign(rec.labels.size(), "");
-  return rec;
-}
-
 /// Every hand's movements in every take: what the Fitts law and the arch ratio learn from.
 std::vector<splice::movement> natural_movements(const std::vector<splice::sign<double>>& signs,
                                                 const std::vector<std::string>& hands) {
@@ -142,22 +129,12 @@ void add_splice(CLI::App& app) {
     std::cout << "wrote " << o->out << ": " << s.clip.frames() << " frames (" << std::fixed << std::setprecision(2)
               << double(s.clip.frames()) / s.clip.rate() << " s), " << s.clip.markers() << " markers\n";
     if (!o->annotations.empty()) {
-      nlohmann::json parts = nlohmann::json::array(), sources = nlohmann::json::array();
-      for (const auto& p : s.parts)
-        parts.push_back({{"kind", p.kind == splice::part_kind::sign ? "sign" : "transition"},
-                         {"index", p.index},
-                         {"first_frame", s.clip.frame_number(p.begin)},
-                         {"last_frame", s.clip.frame_number(p.end - 1)},
-                         {"frames", p.end - p.begin}});
-      for (const auto& f : s.sources)
-        sources.push_back(f.sign < 0 ? nlohmann::json(nullptr)
-                                     : nlohmann::json{{"take", o->in[std::size_t(f.sign)]},
-                                                      {"frame", signs[std::size_t(f.sign)].take.frame_number(f.row)}});
+      auto j = sentence_json(s, o->in, signs);
+      j["output"] = o->out;
+      j["method"] = o->method;
+      j["boundaries"] = found;
       std::ofstream file(o->annotations);
-      file << nlohmann::json{{"output", o->out}, {"method", o->method}, {"rate_hz", s.clip.rate()},
-                             {"parts", parts}, {"sources", sources}, {"boundaries", found}, {"notes", s.notes}}
-                  .dump(2)
-           << '\n';
+      file << j.dump(2) << '\n';
       if (!file) throw usage_error("cannot write \"" + o->annotations + "\"");
     }
   });

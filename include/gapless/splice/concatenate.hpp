@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,6 +27,11 @@ struct concatenate_options {
   align_options alignment{};
   /// Hands whose travel the duration model sees; empty = `hand_markers`' rule.
   std::vector<std::string> hands;
+  /// A hand within this height (mm) of its lowest point in its take at a's end or b's start
+  /// is resting there: it is leaving or joining the sentence (a sign of both hands next to one
+  /// of one hand), moves at its own pace and does not set the duration — unless every hand
+  /// rests. 0: every hand counts.
+  double resting_lift_mm = 50;
 };
 
 enum class part_kind { sign, transition };
@@ -54,6 +60,22 @@ struct sentence {
   std::vector<frame_source> sources;
   std::vector<std::string> notes;
 };
+
+namespace detail {
+
+/// Whether hand marker `m` rests at `row` of the sign's take: within `o.resting_lift_mm` of
+/// its lowest valid height in the take.
+template <std::floating_point Real>
+bool rests_at(const sign<Real>& s, index_type row, index_type m, const concatenate_options& o) {
+  if (!(o.resting_lift_mm > 0) || s.take.is_gap(row, m)) return false;
+  const auto heights = s.take.channel(m, static_cast<axis>(o.alignment.vertical_axis));
+  Real lowest = std::numeric_limits<Real>::infinity();
+  for (index_type r = 0; r < heights.size(); ++r)
+    if (!std::isnan(heights(r))) lowest = std::min(lowest, heights(r));
+  return double(heights(row) - lowest) < o.resting_lift_mm;
+}
+
+} // namespace detail
 
 /// The signs in order, each (when `options.align`) carried onto the previous one, with the
 /// frames `duration` gives and `transition` makes between each pair. Markers are the first
@@ -94,19 +116,31 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
   std::vector<std::string> notes;
   index_type total = ready[0].frames();
   for (std::size_t i = 1; i < ready.size(); ++i) {
-    double travel = 0;
+    double travel = 0, resting_travel = 0;
     bool seen = false;
+    std::string resting;
     for (index_type m : hands) {
       const auto [p0, p1] = detail::junction_ends(ready[i - 1], ready[i], m);
-      if (const double d = (p1 - p0).norm(); std::isfinite(d)) travel = std::max(travel, d), seen = true;
+      const double d = (p1 - p0).norm();
+      if (!std::isfinite(d)) continue;
+      seen = true;
+      if (detail::rests_at(ready[i - 1], ready[i - 1].end - 1, m, o) || detail::rests_at(ready[i], ready[i].begin, m, o)) {
+        resting += (resting.empty() ? "" : ", ") + names[static_cast<std::size_t>(m)];
+        resting_travel = std::max(resting_travel, d);
+      } else {
+        travel = std::max(travel, d);
+      }
     }
+    const bool all_rest = seen && travel == 0 && !resting.empty();
+    if (all_rest) travel = resting_travel;
     const index_type n = duration.frames(junction{travel, ready[0].take.rate()});
     expects(n >= 0, [&] { return "concatenate: the duration model gave " + std::to_string(n) + " frames"; });
     gaps[i] = n;
     total += n + ready[i].frames();
     notes.push_back("junction " + std::to_string(i) + ": " +
                     (seen ? "hands travel " + detail::fixed(travel) + " mm" : std::string("no hand marker valid at both ends")) +
-                    "; " + std::to_string(n) + " frames of " + Transition::name);
+                    (!resting.empty() && !all_rest ? " (" + resting + " resting at one end, not counted)" : "") + "; " +
+                    std::to_string(n) + " frames of " + Transition::name);
   }
 
   sentence<Real> out{gapless::clip<Real>(names, total, time_base{ready[0].take.rate(), 1}), {}, {}, std::move(notes)};

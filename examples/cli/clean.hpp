@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The repair pipeline of `gapless clean`, shared with `gapless demo`.
+
+#include <iosfwd>
+
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+
+namespace gapless::cli {
+
+/// Every option of `gapless clean`, with its default.
+nlohmann::json default_clean_config();
+
+/// `user` laid over the defaults; a key the defaults lack is a usage_error naming it.
+nlohmann::json clean_config(const nlohmann::json& user);
+
+/// relabel → fill → despike → low-pass → virtual markers → floor and heading, as `config`
+/// (a full configuration, from clean_config) says; one report line per stage to `log`.
+c3d::recording clean_recording(c3d::recording rec, const nlohmann::json& config, std::ostream& log);
+
+} // namespace gapless::cli

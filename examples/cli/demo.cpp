@@ -1,0 +1,235 @@
+// SPDX-License-Identifier: MIT
+// gapless demo OUTDIR [--seed N] [--methods A,B,...] — the whole mission on the synthetic
+// signer: synth → clean → segment → splice every noun + adjective pair with several
+// transition policies → compare each with the natural take; C3D files, a JSON report,
+// figures and players in OUTDIR, and the comparison table on the terminal.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <gapless/metrics.hpp>
+#include <gapless/splice.hpp>
+
+#include "clean.hpp"
+#include "cli.hpp"
+#include "methods.hpp"
+#include "segment.hpp"
+#include "synth_files.hpp"
+#include "transitions.hpp"
+
+namespace gapless::cli {
+
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+/// JSON number, or null for NaN (a metric that had nothing to measure).
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+/// Mean and max distance (mm) between two clips of the same markers and frames, over the
+/// samples valid in both.
+std::pair<double, double> distance_to(const clip<double>& a, const clip<double>& b) {
+  double sum = 0, max = 0;
+  index_type n = 0;
+  for (index_type m = 0; m < a.markers(); ++m) {
+    const auto mb = b.find_marker(a.marker_name(m));
+    if (!mb) continue;
+    for (index_type r = 0; r < std::min(a.frames(), b.frames()); ++r) {
+      if (a.is_gap(r, m) || b.is_gap(r, *mb)) continue;
+      const double d = (a.position(r, m) - b.position(r, *mb)).norm();
+      sum += d;
+      max = std::max(max, d);
+      ++n;
+    }
+  }
+  return {n ? sum / double(n) : std::nan(""), max};
+}
+
+/// The demo's repair: the library's defaults, the floor where the thesis found it (700 mm
+/// below zero, a known offset, as there are no foot markers to find it from), the heading
+/// from the shoulders.
+json demo_clean_config() {
+  return clean_config(json::parse(R"({"floor": {"enabled": true, "height_mm": -700},
+                                       "heading": {"enabled": true, "left": "LSHO", "right": "RSHO"}})"));
+}
+
+struct result_row {
+  std::string pair, method;
+  metrics::compare_report report;
+  index_type transition_frames = 0;
+};
+
+void print_table(std::ostream& os, const std::vector<std::string>& methods, const std::vector<result_row>& rows,
+                 std::size_t pairs) {
+  os << "\nSpliced vs natural, mean over " << pairs << " noun + adjective pairs (lower is better; SPARC and LDLJ: "
+        "closer to the natural take's is better)\n\n";
+  os << std::left << std::setw(18) << "method" << std::right << std::setw(10) << "mean mm" << std::setw(10) << "DTW mm"
+     << std::setw(10) << "max mm" << std::setw(11) << "|dT| s" << std::setw(11) << "peak v" << std::setw(11)
+     << "dSPARC" << std::setw(10) << "dLDLJ" << std::setw(11) << "rigid mm" << '\n';
+  os << std::string(102, '-') << '\n';
+  for (const auto& method : methods) {
+    double mean = 0, dtw = 0, max = 0, dt = 0, peak = 0, sparc = 0, ldlj = 0, rigid = 0;
+    std::size_t n = 0;
+    for (const auto& r : rows) {
+      if (r.method != method) continue;
+      const auto& c = r.report;
+      mean += c.mean_mm;
+      dtw += c.dtw_mean_mm;
+      max += c.max_mm;
+      dt += std::abs(c.duration_error_s);
+      peak += c.peak_speed_ratio;
+      sparc += c.sparc_spliced - c.sparc_natural;
+      ldlj += c.ldlj_spliced - c.ldlj_natural;
+      rigid += c.rigidity_drift_mm;
+      ++n;
+    }
+    if (n == 0) continue;
+    const double k = 1.0 / double(n);
+    os << std::left << std::setw(18) << method << std::right << std::fixed << std::setprecision(1) << std::setw(10)
+       << mean * k << std::setw(10) << dtw * k << std::setw(10) << max * k << std::setprecision(3) << std::setw(11)
+       << dt * k << std::setprecision(2) << std::setw(11) << peak * k << std::setprecision(3) << std::setw(11)
+       << sparc * k << std::setw(10) << ldlj * k << std::setprecision(2) << std::setw(11) << rigid * k << '\n';
+  }
+  os << std::defaultfloat << std::setprecision(6)
+     << "\n|dT|: duration error; peak v: peak hand speed, spliced / natural; dSPARC, dLDLJ: spliced − natural;\n"
+        "rigid: drift of marker pairs that are rigid in the natural take.\n";
+}
+
+} // namespace
+
+void add_demo(CLI::App& app) {
+  struct options {
+    std::string dir;
+    std::uint64_t seed = 1;
+    std::string methods = "linear,spline,makima,minimum-jerk,cross-fade,auto";
+  };
+  auto o = std::make_shared<options>();
+  auto* sub = app.add_subcommand("demo", "Run the whole pipeline on the synthetic signer: synth, clean, segment, "
+                                         "splice every pair with several methods, compare with the natural takes");
+  sub->add_option("OUTDIR", o->dir, "Folder for every output (created if missing)")->required();
+  sub->add_option("--seed", o->seed, "Seed of the synthetic session")->capture_default_str();
+  sub->add_option("--methods", o->methods, "Transition methods to compare, comma-separated")->capture_default_str();
+  sub->callback([o] {
+    const auto started = std::chrono::steady_clock::now();
+    const fs::path dir = o->dir, takes_dir = dir / "takes", clean_dir = dir / "clean", spliced_dir = dir / "spliced";
+    const auto methods = split_names(o->methods);
+    for (const auto& m : methods)
+      if (std::find(transition_names.begin(), transition_names.end(), m) == transition_names.end())
+        throw usage_error("--methods: unknown method \"" + m + "\"");
+    for (const auto& d : {clean_dir, spliced_dir}) fs::create_directories(d);
+
+    // 1. The session.
+    const auto session = synth::session(o->seed);
+    std::ostringstream synth_log;
+    write_session(session, o->seed, takes_dir, synth_log);
+    std::cout << "[synth] " << session.size() << " takes of the synthetic signer (seed " << o->seed << ") in "
+              << takes_dir.string() << '\n';
+
+    // 2. Repair every take; measure the repair against the ground truth.
+    const json config = demo_clean_config();
+    std::ofstream(clean_dir / "config.json") << config.dump(2) << '\n';
+    std::map<std::string, clip<double>> clean;
+    json repair = json::array();
+    std::ofstream clean_log(clean_dir / "clean.log");
+    for (const auto& t : session) {
+      clean_log << "== " << t.name << '\n';
+      auto cleaned = clean_recording(load(takes_dir / (t.name + ".c3d")), config, clean_log);
+      save(cleaned, takes_dir / (t.name + ".c3d"), clean_dir / (t.name + ".c3d"));
+      const auto [mean, max] = distance_to(cleaned.points, t.truth);
+      index_type missing = 0;
+      for (const auto& g : t.gaps) missing += g.last - g.first + 1;
+      repair.push_back({{"take", t.name}, {"gaps", t.gaps.size()}, {"missing_samples", missing},
+                        {"left_gaps", report_gaps(cleaned.points).total_gaps()}, {"error_mean_mm", number(mean)},
+                        {"error_max_mm", number(max)}});
+      clean[t.name] = std::move(cleaned.points);
+    }
+    double repair_mean = 0;
+    for (const auto& r : repair) repair_mean += r["error_mean_mm"].get<double>();
+    std::cout << "[clean] " << session.size() << " takes repaired (relabel, fill, despike, 6 Hz low-pass, floor, heading): "
+              << "mean distance to the ground truth " << std::fixed << std::setprecision(2)
+              << repair_mean / double(repair.size()) << " mm; log in " << (clean_dir / "clean.log").string() << '\n'
+              << std::defaultfloat << std::setprecision(6);
+
+    // 3. Where each sign is: in the isolated takes, and the sentence in the natural ones.
+    std::map<std::string, splice::sign<double>> signs;
+    std::map<std::string, clip<double>> natural;
+    json segmentation = json::array();
+    index_type worst = 0;
+    for (const auto& t : session) {
+      const auto& c = clean.at(t.name);
+      const auto b = splice::find_sign_boundaries(c);
+      const index_type truth_begin = t.parts.front().begin, truth_end = t.parts.back().end;
+      worst = std::max({worst, std::abs(b.begin - truth_begin), std::abs(b.end - truth_end)});
+      segmentation.push_back({{"take", t.name}, {"found", boundaries_json(c, b)},
+                              {"truth_first_frame", c.frame_number(truth_begin)},
+                              {"truth_last_frame", c.frame_number(truth_end - 1)}});
+      if (t.signs.size() == 1) signs.emplace(t.signs[0], splice::trim(c, b, c.frames()));
+      else natural.emplace(t.name, c.sub_clip(b.begin, b.end));
+    }
+    std::cout << "[segment] signs found in every take; at most " << worst
+              << " frames from where the signer signed them\n";
+
+    // 4–5. Splice every pair with every method; compare with the natural take.
+    std::vector<result_row> rows;
+    json results = json::array();
+    for (const auto& [noun, adjective] : synth::natural_pairs()) {
+      const std::string pair = synth::take_name({noun, adjective});
+      const std::vector<splice::sign<double>> two{signs.at(noun), signs.at(adjective)};
+      const std::vector<std::string> takes{(clean_dir / (synth::take_name({noun}) + ".c3d")).string(),
+                                           (clean_dir / (synth::take_name({adjective}) + ".c3d")).string()};
+      const auto& nat = natural.at(pair);
+      metrics::compare_options co;
+      co.speed_markers = {"RHAND", "LHAND"};
+      for (const auto& method : methods) {
+        const auto s = with_transition(method, transition_settings{}, [&](const auto& policy) {
+          return splice::concatenate(std::span<const splice::sign<double>>(two), policy, splice::duration::distance_rate{});
+        });
+        const fs::path out = spliced_dir / (pair + "." + method + ".c3d");
+        c3d::write(recording_of(s.clip), out);
+        auto annotations = sentence_json(s, takes, two);
+        annotations["method"] = method;
+        annotations["output"] = out.string();
+        std::ofstream(spliced_dir / (pair + "." + method + ".json")) << annotations.dump(2) << '\n';
+        result_row row{pair, method, metrics::compare(s.clip, nat, co), 0};
+        for (const auto& p : s.parts)
+          if (p.kind == splice::part_kind::transition) row.transition_frames += p.end - p.begin;
+        results.push_back({{"pair", pair}, {"method", method}, {"spliced", out.string()},
+                           {"transition_frames", row.transition_frames}, {"mean_mm", number(row.report.mean_mm)},
+                           {"max_mm", number(row.report.max_mm)}, {"dtw_mean_mm", number(row.report.dtw_mean_mm)},
+                           {"duration_error_s", row.report.duration_error_s},
+                           {"peak_speed_ratio", number(row.report.peak_speed_ratio)},
+                           {"sparc_spliced", number(row.report.sparc_spliced)},
+                           {"sparc_natural", number(row.report.sparc_natural)},
+                           {"ldlj_spliced", number(row.report.ldlj_spliced)},
+                           {"ldlj_natural", number(row.report.ldlj_natural)},
+                           {"rigidity_drift_mm", number(row.report.rigidity_drift_mm)}});
+        rows.push_back(std::move(row));
+      }
+    }
+    std::cout << "[splice] " << synth::natural_pairs().size() << " pairs × " << methods.size() << " methods into "
+              << spliced_dir.string() << '\n';
+    print_table(std::cout, methods, rows, synth::natural_pairs().size());
+
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::ofstream report(dir / "report.json");
+    report << json{{"seed", o->seed}, {"methods", methods}, {"repair", repair}, {"segmentation", segmentation},
+                   {"results", results}, {"seconds", seconds}}
+                  .dump(2)
+           << '\n';
+    if (!report) throw usage_error("cannot write \"" + (dir / "report.json").string() + "\"");
+    std::cout << "\nwrote " << (dir / "report.json").string() << " (" << std::fixed << std::setprecision(1) << seconds
+              << " s)\n" << std::defaultfloat << std::setprecision(6);
+  });
+}
+
+} // namespace gapless::cli

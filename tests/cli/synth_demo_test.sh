@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# End-to-end tests of `gapless synth` (the synthetic signer's takes and their ground truth)
+# and `gapless demo` (the whole pipeline on them).
+# Usage: synth_demo_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
+set -uo pipefail
+gapless=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0 failed=0
+check() { # check NAME COMMAND...: the command must succeed
+  local name=$1; shift
+  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAILED: $name"; cat "$work/out" "$work/err"; fi
+}
+fails_with() { # fails_with NAME TEXT COMMAND...: exit status 1 and TEXT on stderr
+  local name=$1 text=$2; shift 2
+  "$@" >"$work/out" 2>"$work/err"; local rc=$?
+  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAILED: $name (exit $rc)"; cat "$work/out" "$work/err"; fi
+}
+py=/usr/bin/python3
+
+check "synth writes 13 takes with their ground truth" bash -c \
+  "'$gapless' synth '$work/s1' --seed 4 >/dev/null && [ \$(ls '$work/s1'/*.truth.c3d | wc -l) -eq 13 ] &&
+   [ -f '$work/s1/cat-black.c3d' ] && [ -f '$work/s1/strangers.truth.json' ] && [ -f '$work/s1/session.json' ]"
+check "synth: the same seed writes the same bytes, another seed other takes" bash -c \
+  "'$gapless' synth '$work/s2' --seed 4 >/dev/null && '$gapless' synth '$work/s3' --seed 5 >/dev/null &&
+   cmp -s '$work/s1/cat-black.c3d' '$work/s2/cat-black.c3d' && ! cmp -s '$work/s1/cat-black.c3d' '$work/s3/cat-black.c3d'"
+check "synth: the truth's gaps are the raw take's gaps, the truth take has none" bash -c \
+  "'$gapless' info --json '$work/s1/table-wooden.c3d' > '$work/raw.json' &&
+   '$gapless' info --json '$work/s1/table-wooden.truth.c3d' > '$work/truth.json' &&
+   $py -c 'import json,sys
+t=json.load(open(\"$work/s1/table-wooden.truth.json\")); r=json.load(open(\"$work/raw.json\")); c=json.load(open(\"$work/truth.json\"))
+missing=sum(g[\"last_frame\"]-g[\"first_frame\"]+1 for g in t[\"gaps\"])
+assert r[\"total_missing_frames\"]==missing, (r[\"total_missing_frames\"], missing)
+assert c[\"total_missing_frames\"]==0
+assert [p[\"what\"] for p in t[\"parts\"]]==[\"table\",\"transition\",\"wooden\"], t[\"parts\"]
+assert t[\"lab\"][\"floor_z_mm\"]==-700 and abs(abs(t[\"lab\"][\"heading_deg\"])-25)<1e-9
+assert r[\"markers\"]==41 and not any(m[\"name\"] in (\"LASI\",\"RASI\") for m in r[\"gap_report\"])'"
+
+check "demo runs the pipeline and prints the table" bash -c \
+  "'$gapless' demo '$work/demo' --seed 2 --methods spline,minimum-jerk > '$work/demo.txt' &&
+   grep -q '^spline ' '$work/demo.txt' && grep -q '^minimum-jerk ' '$work/demo.txt' && grep -q '^\[segment\]' '$work/demo.txt'"
+check "demo: report with every pair and method; repair and segmentation close to the truth" $py -c "
+import json, os
+d = json.load(open('$work/demo/report.json'))
+assert len(d['results']) == 12, len(d['results'])
+assert {r['method'] for r in d['results']} == {'spline', 'minimum-jerk'}
+for r in d['results']:
+    assert os.path.exists(r['spliced']), r
+    assert 0 < r['mean_mm'] < 100, r
+    assert r['transition_frames'] > 0, r
+for r in d['repair']:
+    assert r['left_gaps'] == 0 and r['error_mean_mm'] < 2, r
+for s in d['segmentation']:
+    assert abs(s['found']['first_frame'] - s['truth_first_frame']) <= 8, s
+    assert abs(s['found']['last_frame'] - s['truth_last_frame']) <= 8, s
+"
+check "demo: the spliced sentences are readable C3D, annotated" bash -c \
+  "'$gapless' info '$work/demo/spliced/cat-black.spline.c3d' >/dev/null &&
+   $py -c 'import json; a=json.load(open(\"$work/demo/spliced/cat-black.spline.json\")); assert [p[\"kind\"] for p in a[\"parts\"]]==[\"sign\",\"transition\",\"sign\"], a[\"parts\"]'"
+fails_with "demo refuses an unknown method" "unknown method" "$gapless" demo "$work/bad" --methods spline,nope
+fails_with "synth needs a folder" "OUTDIR" "$gapless" synth
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
