@@ -21,22 +21,7 @@ splice::boundary_options boundary_settings::options(const clip<double>& take) co
   o.hands = split_names(hands);
   o.space_fraction = space_fraction;
   o.vertical_axis = vertical == "x" ? 0 : vertical == "y" ? 1 : 2;
-  if (!range.empty()) {
-    const auto colon = range.find(':');
-    long first = 0, last = 0;
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument(range);
-      first = std::stol(range.substr(0, colon));
-      last = std::stol(range.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw usage_error("--range \"" + range + "\" is not FIRST:LAST (frame numbers of the file)");
-    }
-    const long begin = first - take.first_frame(), end = last - take.first_frame() + 1;
-    if (begin < 0 || end > take.frames() || begin >= end)
-      throw usage_error("--range " + range + " is outside the take's frames " + std::to_string(take.first_frame()) + ":" +
-                        std::to_string(take.frame_number(take.frames() - 1)));
-    o.manual = std::pair<index_type, index_type>{begin, end};
-  }
+  if (!range.empty()) o.manual = rows_of_range(range, take);
   return o;
 }
 
@@ -54,6 +39,23 @@ nlohmann::json sentence_json(const splice::sentence<double>& s, const std::vecto
                                  : nlohmann::json{{"take", takes[std::size_t(f.sign)]},
                                                   {"frame", signs[std::size_t(f.sign)].take.frame_number(f.row)}});
   return {{"rate_hz", s.clip.rate()}, {"parts", parts}, {"sources", sources}, {"notes", s.notes}};
+}
+
+std::pair<index_type, index_type> rows_of_range(const std::string& range, const clip<double>& take) {
+  const auto colon = range.find(':');
+  long first = 0, last = 0;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument(range);
+    first = std::stol(range.substr(0, colon));
+    last = std::stol(range.substr(colon + 1));
+  } catch (const std::exception&) {
+    throw usage_error("--range \"" + range + "\" is not FIRST:LAST (frame numbers of the file)");
+  }
+  const long begin = first - take.first_frame(), end = last - take.first_frame() + 1;
+  if (begin < 0 || end > take.frames() || begin >= end)
+    throw usage_error("--range " + range + " is outside the take's frames " + std::to_string(take.first_frame()) + ":" +
+                      std::to_string(take.frame_number(take.frames() - 1)));
+  return {begin, end};
 }
 
 void add_boundary_options(CLI::App& sub, boundary_settings& s) {

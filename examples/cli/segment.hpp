@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The sign-boundary options shared by `gapless segment` and `gapless splice`.
+// The sign-boundary options shared by `gapless segment` and `gapless splice`, and the
+// --range FIRST:LAST that `gapless segment` and `gapless plot` take.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +21,10 @@ struct boundary_settings {
   /// The library's options for `take` (--range is in the file's frame numbers).
   splice::boundary_options options(const clip<double>& take) const;
 };
+
+/// Rows [begin, end) of `take` for `--range FIRST:LAST` (the file's frame numbers, both
+/// included); a usage_error when the text is not FIRST:LAST or the frames are outside the take.
+std::pair<index_type, index_type> rows_of_range(const std::string& range, const clip<double>& take);
 
 /// Registers --rule, --hands, --space-fraction and --vertical on `sub`.
 void add_boundary_options(CLI::App& sub, boundary_settings& s);
