@@ -30,6 +30,7 @@ void add_splice(CLI::App& app);
 void add_compare(CLI::App& app);
 void add_synth(CLI::App& app);
 void add_demo(CLI::App& app);
+void add_plot(CLI::App& app);
 
 /// Reads a C3D file; errors name the file.
 c3d::recording load(const std::filesystem::path& path);

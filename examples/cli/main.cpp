@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   gapless::cli::add_compare(app);
   gapless::cli::add_synth(app);
   gapless::cli::add_demo(app);
+  gapless::cli::add_plot(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
