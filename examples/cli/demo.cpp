@@ -22,6 +22,7 @@
 #include "clean.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
+#include "plot.hpp"
 #include "segment.hpp"
 #include "synth_files.hpp"
 #include "transitions.hpp"
@@ -218,6 +219,49 @@ void add_demo(CLI::App& app) {
     }
     std::cout << "[splice] " << synth::natural_pairs().size() << " pairs × " << methods.size() << " methods into "
               << spliced_dir.string() << '\n';
+
+    // 6. Figures: every pair spliced (by `auto` when it ran) against the natural take, and
+    // the repair of the marker that lost most samples.
+    const fs::path figures = dir / "figures", natural_dir = dir / "natural";
+    fs::create_directories(figures);
+    fs::create_directories(natural_dir);
+    const std::string shown = std::find(methods.begin(), methods.end(), "auto") != methods.end() ? "auto" : methods.front();
+    std::size_t drawn = 0;
+    for (const auto& [noun, adjective] : synth::natural_pairs()) {
+      const std::string pair = synth::take_name({noun, adjective});
+      const fs::path nat = natural_dir / (pair + ".c3d"), spliced = spliced_dir / (pair + "." + shown + ".c3d");
+      c3d::write(recording_of(natural.at(pair)), nat);
+      for (const char* kind : {"trajectories", "paths"}) {
+        plot_request r;
+        r.in = {spliced.string(), nat.string()};
+        r.out = (figures / (pair + "." + kind + ".svg")).string();
+        r.kind = kind;
+        r.markers = "RHAND,LHAND";
+        r.annotations = (spliced_dir / (pair + "." + shown + ".json")).string();
+        r.labels = "spliced (" + shown + "),natural";
+        r.title = pair + ": spliced (" + shown + ") vs natural";
+        write_plot(r);
+        ++drawn;
+      }
+    }
+    {
+      const auto& t = session.back();
+      std::map<std::string, index_type> lost;
+      for (const auto& g : t.gaps) lost[g.marker] += g.last - g.first + 1;
+      const auto worst_marker = std::max_element(lost.begin(), lost.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+      if (worst_marker != lost.end()) {
+        plot_request r;
+        r.in = {(clean_dir / (t.name + ".c3d")).string()};
+        r.out = (figures / ("repair." + t.name + ".svg")).string();
+        r.markers = worst_marker->first;
+        r.raw = (takes_dir / (t.name + ".c3d")).string();
+        r.labels = "repaired";
+        r.title = t.name + ": " + worst_marker->first + " repaired (filled samples marked)";
+        write_plot(r);
+        ++drawn;
+      }
+    }
+    std::cout << "[plot] " << drawn << " figures in " << figures.string() << '\n';
     print_table(std::cout, methods, rows, synth::natural_pairs().size());
 
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -21,6 +21,7 @@
 #include <gapless/splice.hpp>
 
 #include "cli.hpp"
+#include "plot.hpp"
 #include "common/svg.hpp"
 #include "methods.hpp"
 #include "segment.hpp"
@@ -414,12 +415,46 @@ svg::document paths(const figure& fig) {
 
 } // namespace
 
+std::string write_plot(const plot_request& r) {
+  for (const auto& in : r.in) refuse_to_overwrite(in, r.out);
+  if (!r.raw.empty()) refuse_to_overwrite(r.raw, r.out);
+  if (!r.annotations.empty()) refuse_to_overwrite(r.annotations, r.out);
+  if (!r.raw.empty() && r.kind != "trajectories") throw usage_error("--raw applies to --kind trajectories");
+  const auto labels = split_names(r.labels);
+  if (!labels.empty() && labels.size() != r.in.size())
+    throw usage_error("--labels gives " + count_of(labels.size(), "label") + " for " + count_of(r.in.size(), "input"));
+  figure fig;
+  for (std::size_t i = 0; i < r.in.size(); ++i)
+    fig.takes.push_back({r.in[i], labels.empty() ? file_name(r.in[i]) : labels[i], load(r.in[i]).points, {}});
+  if (!r.raw.empty()) fig.raw = take{r.raw, file_name(r.raw), load(r.raw).points, {}};
+  const auto& first = fig.takes[0];
+  for (const take* t : {fig.takes.size() > 1 ? &fig.takes[1] : nullptr, fig.raw ? &*fig.raw : nullptr})
+    if (t && t->points.rate() != first.points.rate())
+      throw usage_error(t->file + " is at " + hz(t->points.rate()) + " but " + first.file + " is at " +
+                        hz(first.points.rate()) + "; plot takes of one frame rate");
+  if (first.points.frames() == 0) throw usage_error(first.file + " has no frames");
+  fig.markers = chosen_markers(first, r.markers);
+  for (auto& t : fig.takes)
+    for (const auto& name : fig.markers) t.markers.push_back(marker_in(t.points, t.file, name));
+  if (fig.raw)
+    for (const auto& name : fig.markers) fig.raw->markers.push_back(marker_in(fig.raw->points, fig.raw->file, name));
+  const rows shown = r.range.empty() ? rows{0, first.points.frames()} : rows_of_range(r.range, first.points);
+  for (const auto& t : fig.takes)
+    fig.spans.emplace_back(std::min(shown.first, t.points.frames()), std::min(shown.second, t.points.frames()));
+  if (!r.annotations.empty()) fig.transitions = read_transitions(r.annotations, first);
+  fig.title = r.title;
+  if (fig.title.empty())
+    for (std::size_t i = 0; i < fig.takes.size(); ++i) fig.title += (i ? " vs " : "") + file_name(fig.takes[i].file);
+
+  const auto doc = r.kind == "paths" ? paths(fig) : trajectories(fig);
+  std::ofstream file(r.out, std::ios::binary);
+  file << doc.str();
+  if (!file) throw usage_error("cannot write \"" + r.out + "\"");
+  return r.kind + " of " + count_of(fig.markers.size(), "marker") + " from " + count_of(fig.takes.size(), "take");
+}
+
 void add_plot(CLI::App& app) {
-  struct options {
-    std::vector<std::string> in;
-    std::string out, kind = "trajectories", markers, raw, annotations, labels, range, title;
-  };
-  auto o = std::make_shared<options>();
+  auto o = std::make_shared<plot_request>();
   auto* sub = app.add_subcommand("plot", "Draw marker trajectories or 3D hand paths as an SVG figure");
   sub->add_option("IN", o->in, "C3D takes to draw (one, or two overlaid: the first solid, the second dashed)")
       ->required()
@@ -434,44 +469,7 @@ void add_plot(CLI::App& app) {
   sub->add_option("--labels", o->labels, "Legend labels of the takes, comma-separated (default: the file names)");
   sub->add_option("--range", o->range, "Only the frames FIRST:LAST of the first take (its frame numbers)");
   sub->add_option("--title", o->title, "Title of the figure (default: the file names)");
-  sub->callback([o] {
-    for (const auto& in : o->in) refuse_to_overwrite(in, o->out);
-    if (!o->raw.empty()) refuse_to_overwrite(o->raw, o->out);
-    if (!o->annotations.empty()) refuse_to_overwrite(o->annotations, o->out);
-    if (!o->raw.empty() && o->kind != "trajectories") throw usage_error("--raw applies to --kind trajectories");
-    const auto labels = split_names(o->labels);
-    if (!labels.empty() && labels.size() != o->in.size())
-      throw usage_error("--labels gives " + count_of(labels.size(), "label") + " for " + count_of(o->in.size(), "input"));
-    figure fig;
-    for (std::size_t i = 0; i < o->in.size(); ++i)
-      fig.takes.push_back({o->in[i], labels.empty() ? file_name(o->in[i]) : labels[i], load(o->in[i]).points, {}});
-    if (!o->raw.empty()) fig.raw = take{o->raw, file_name(o->raw), load(o->raw).points, {}};
-    const auto& first = fig.takes[0];
-    for (const take* t : {fig.takes.size() > 1 ? &fig.takes[1] : nullptr, fig.raw ? &*fig.raw : nullptr})
-      if (t && t->points.rate() != first.points.rate())
-        throw usage_error(t->file + " is at " + hz(t->points.rate()) + " but " + first.file + " is at " +
-                          hz(first.points.rate()) + "; plot takes of one frame rate");
-    if (first.points.frames() == 0) throw usage_error(first.file + " has no frames");
-    fig.markers = chosen_markers(first, o->markers);
-    for (auto& t : fig.takes)
-      for (const auto& name : fig.markers) t.markers.push_back(marker_in(t.points, t.file, name));
-    if (fig.raw)
-      for (const auto& name : fig.markers) fig.raw->markers.push_back(marker_in(fig.raw->points, fig.raw->file, name));
-    const rows shown = o->range.empty() ? rows{0, first.points.frames()} : rows_of_range(o->range, first.points);
-    for (const auto& t : fig.takes)
-      fig.spans.emplace_back(std::min(shown.first, t.points.frames()), std::min(shown.second, t.points.frames()));
-    if (!o->annotations.empty()) fig.transitions = read_transitions(o->annotations, first);
-    fig.title = o->title;
-    if (fig.title.empty())
-      for (std::size_t i = 0; i < fig.takes.size(); ++i) fig.title += (i ? " vs " : "") + file_name(fig.takes[i].file);
-
-    const auto doc = o->kind == "paths" ? paths(fig) : trajectories(fig);
-    std::ofstream file(o->out, std::ios::binary);
-    file << doc.str();
-    if (!file) throw usage_error("cannot write \"" + o->out + "\"");
-    std::cout << "wrote " << o->out << ": " << o->kind << " of " << count_of(fig.markers.size(), "marker") << " from "
-              << count_of(fig.takes.size(), "take") << '\n';
-  });
+  sub->callback([o] { std::cout << "wrote " << o->out << ": " << write_plot(*o) << '\n'; });
 }
 
 } // namespace gapless::cli

@@ -59,6 +59,10 @@ for s in d['segmentation']:
 check "demo: the spliced sentences are readable C3D, annotated" bash -c \
   "'$gapless' info '$work/demo/spliced/cat-black.spline.c3d' >/dev/null &&
    $py -c 'import json; a=json.load(open(\"$work/demo/spliced/cat-black.spline.json\")); assert [p[\"kind\"] for p in a[\"parts\"]]==[\"sign\",\"transition\",\"sign\"], a[\"parts\"]'"
+check "demo: figures of every pair spliced vs natural, and of a repair, as SVG" bash -c \
+  "[ \$(ls '$work/demo/figures'/*.svg | wc -l) -eq 13 ] &&
+   $py -c 'import xml.etree.ElementTree as E; r=E.parse(\"$work/demo/figures/cat-black.trajectories.svg\").getroot(); assert r.tag.endswith(\"svg\")' &&
+   grep -q 'transition 1' '$work/demo/figures/table-wooden.trajectories.svg' && [ -f '$work/demo/natural/cat-black.c3d' ]"
 fails_with "demo refuses an unknown method" "unknown method" "$gapless" demo "$work/bad" --methods spline,nope
 fails_with "synth needs a folder" "OUTDIR" "$gapless" synth
 
