@@ -177,8 +177,8 @@ void add_demo(CLI::App& app) {
       if (t.signs.size() == 1) signs.emplace(t.signs[0], splice::trim(c, b, c.frames()));
       else natural.emplace(t.name, c.sub_clip(b.begin, b.end));
     }
-    std::cout << "[segment] signs found in every take; at most " << worst
-              << " frames from where the signer signed them\n";
+    std::cout << "[segment] signs found in every take; at most " << worst << (worst == 1 ? " frame" : " frames")
+              << " from where the signer signed them\n";
 
     // 4–5. Splice every pair with every method; compare with the natural take.
     std::vector<result_row> rows;
