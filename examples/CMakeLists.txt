@@ -13,6 +13,15 @@ if(CLI11_FOUND AND nlohmann_json_FOUND AND TARGET gapless_c3d AND gapless_cli_so
   add_executable(gapless-cli ${gapless_cli_sources})
   set_target_properties(gapless-cli PROPERTIES OUTPUT_NAME gapless)
   target_link_libraries(gapless-cli PRIVATE gapless_c3d gapless_synth CLI11::CLI11 nlohmann_json::nlohmann_json)
+  # `gapless view`'s page: edited as view/player.html, compiled in as bytes.
+  set(gapless_player_header ${CMAKE_CURRENT_BINARY_DIR}/generated/view/player_html.hpp)
+  add_custom_command(OUTPUT ${gapless_player_header}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/view/player.html -DOUTPUT=${gapless_player_header}
+            -DNAME=player_html -P ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/player.html ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake
+    COMMENT "Embedding view/player.html" VERBATIM)
+  target_sources(gapless-cli PRIVATE ${gapless_player_header})
+  target_include_directories(gapless-cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
   add_executable(gapless-demo-clip demo/make_demo_clip.cpp)
   target_link_libraries(gapless-demo-clip PRIVATE gapless_c3d)

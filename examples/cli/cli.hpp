@@ -31,6 +31,7 @@ void add_compare(CLI::App& app);
 void add_synth(CLI::App& app);
 void add_demo(CLI::App& app);
 void add_plot(CLI::App& app);
+void add_view(CLI::App& app);
 
 /// Reads a C3D file; errors name the file.
 c3d::recording load(const std::filesystem::path& path);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   gapless::cli::add_synth(app);
   gapless::cli::add_demo(app);
   gapless::cli::add_plot(app);
+  gapless::cli::add_view(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,478 @@
+// SPDX-License-Identifier: MIT
+// gapless view IN.c3d [IN2.c3d] -o OUT.html [--labels A,B] [--annotations SPLICE.json]
+//              [--links A-B,C-D] [--trail SECONDS] [--title T] [--vertical auto|x|y|z]
+// — one self-contained HTML page that plays the takes side by side as stick figures (at 100,
+// 50 or 25 % speed), with the transitions of a spliced sentence marked on the timeline.
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <gapless/splice.hpp>
+
+#include "cli.hpp"
+#include "methods.hpp"
+#include "view/player_html.hpp" // generated from examples/view/player.html
+
+namespace gapless::cli {
+
+namespace {
+
+using marker_pair = std::pair<index_type, index_type>;
+
+/// A marker name split at its last ':' ("Subject:LWRA" → subject "Subject", base "LWRA"),
+/// the base upper-cased for matching.
+struct marker_label {
+  std::string subject, base;
+};
+
+std::string upper(std::string s) {
+  for (char& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+marker_label label_of(const std::string& name) {
+  const auto colon = name.rfind(':');
+  if (colon == std::string::npos) return {"", upper(name)};
+  return {name.substr(0, colon), upper(name.substr(colon + 1))};
+}
+
+/// The built-in stick figure. Each rule links the first marker present of `from` to the first
+/// present of `to`; '|' separates alternatives, '*' stands for L and for R. The names are the
+/// thesis's 41 (LFHD … RPNK3), Plug-in-Gait's upper and lower body, and Vicon's hand and
+/// finger set (LOWR, LIHAND, LIDX2, …). Markers no rule names are drawn as dots.
+struct link_rule {
+  std::string_view from, to;
+};
+constexpr link_rule built_in_links[] = {
+    // head and neck
+    {"LFHD", "RFHD"}, {"LBHD", "RBHD"}, {"LFHD", "LBHD|BHD"}, {"RFHD", "RBHD|BHD"}, {"JAW", "LFHD"}, {"JAW", "RFHD"},
+    {"ARIEL", "LFHD"}, {"ARIEL", "RFHD"}, {"ARIEL", "LBHD|BHD"}, {"ARIEL", "RBHD"}, {"C7", "BHD|LBHD"}, {"C7", "RBHD"},
+    // trunk
+    {"C7", "T10"}, {"C7", "CLAV"}, {"CLAV", "STRN"}, {"T10", "STRN"}, {"RBAK", "T10"},
+    // shoulders, arms, wrists
+    {"*SHO|*FSH", "CLAV"}, {"*SHO|*FSH", "C7"}, {"*FSH", "*BSH"}, {"*SHO|*FSH", "*ELB"}, {"*UPA", "*ELB"},
+    {"*IEL", "*ELB"}, {"*ELB", "*WRA|*OWR"}, {"*ELB", "*WRB|*IWR"}, {"*WRA|*OWR", "*WRB|*IWR"},
+    // back of the hand
+    {"*WRA|*OWR", "*HAND|*OHAND|*FIN"}, {"*WRB|*IWR", "*HAND|*IHAND|*FIN"}, {"*FIN", "*HAND"}, {"*IHAND", "*OHAND"},
+    {"*HAND|*OHAND", "*IDX1"}, {"*HAND|*IHAND", "*PNK1"}, {"*IDX1", "*MDL1"}, {"*MDL1", "*RNG1"}, {"*RNG1", "*PNK1"},
+    // fingers: knuckle (1), middle (2), tip (3); a tip without its knuckle hangs from the hand
+    {"*IDX1", "*IDX2|*IDX3"}, {"*IDX2", "*IDX3"}, {"*IDX2", "*IDX1|*HAND|*FIN"}, {"*IDX3", "*IDX2|*IDX1|*HAND|*FIN"},
+    {"*MDL1", "*MDL2|*MDL3"}, {"*MDL2", "*MDL3"}, {"*MDL2", "*MDL1|*HAND|*FIN"}, {"*MDL3", "*MDL2|*MDL1|*HAND|*FIN"},
+    {"*RNG1", "*RNG2|*RNG3"}, {"*RNG2", "*RNG3"}, {"*RNG2", "*RNG1|*HAND|*FIN"}, {"*RNG3", "*RNG2|*RNG1|*HAND|*FIN"},
+    {"*PNK1", "*PNK2|*PNK3"}, {"*PNK2", "*PNK3"}, {"*PNK2", "*PNK1|*HAND|*FIN"}, {"*PNK3", "*PNK2|*PNK1|*HAND|*FIN"},
+    // thumb: base (1), middle (2), tip (3)
+    {"*THM1", "*WRA|*OWR|*HAND"}, {"*THM1", "*THM2|*THM3"}, {"*THM2", "*THM3"}, {"*THM2", "*THM1|*HAND|*FIN"},
+    {"*THM3", "*THM2|*THM1|*HAND|*FIN"},
+    // pelvis and legs (Plug-in-Gait; Vicon's waist markers)
+    {"LASI", "RASI"}, {"LPSI", "RPSI"}, {"*ASI", "*PSI|SACR"}, {"LFWT", "RFWT"}, {"LBWT", "RBWT"}, {"*FWT", "*MWT"},
+    {"*MWT", "*BWT"}, {"*HIP", "*FWT|*ASI"}, {"*ASI|*HIP|*FWT", "*KNE"}, {"*THI", "*KNE"}, {"*KNI", "*KNE"}, {"*KNE", "*ANK"},
+    {"*TIB|*SHN", "*ANK"}, {"*ANK", "*HEE|*HEL"}, {"*HEE|*HEL", "*TOE"}, {"*ANK", "*TOE"}, {"*MT1", "*TOE"},
+    {"*MT5", "*TOE"},
+};
+
+/// Base name → marker index, per subject (the prefix before ':'; "" when there is none).
+using subjects = std::map<std::string, std::map<std::string, index_type>>;
+
+subjects by_subject(const std::vector<std::string>& names) {
+  subjects out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    auto l = label_of(names[i]);
+    out[l.subject].emplace(std::move(l.base), static_cast<index_type>(i));
+  }
+  return out;
+}
+
+/// The first of "A|B|C" (with '*' replaced by `side`) that `markers` holds.
+std::optional<index_type> first_present(std::string_view alternatives, char side,
+                                        const std::map<std::string, index_type>& markers) {
+  std::stringstream in{std::string(alternatives)};
+  for (std::string name; std::getline(in, name, '|');) {
+    std::replace(name.begin(), name.end(), '*', side);
+    if (auto it = markers.find(name); it != markers.end()) return it->second;
+  }
+  return std::nullopt;
+}
+
+std::set<marker_pair> built_in_links_of(const std::vector<std::string>& names) {
+  std::set<marker_pair> out;
+  for (const auto& [subject, markers] : by_subject(names))
+    for (const auto& rule : built_in_links) {
+      const bool sided = rule.from.find('*') != std::string_view::npos || rule.to.find('*') != std::string_view::npos;
+      for (char side : sided ? std::string_view("LR") : std::string_view("-")) {
+        const auto a = first_present(rule.from, side, markers), b = first_present(rule.to, side, markers);
+        if (a && b && *a != *b) out.insert(std::minmax(*a, *b));
+      }
+    }
+  return out;
+}
+
+/// The markers a C3D file stores as points but that are model outputs (Plug-in-Gait's angles,
+/// forces, moments, powers): POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS, REACTIONS.
+std::set<std::string> model_outputs(const c3d::recording& rec) {
+  std::set<std::string> out;
+  for (const char* kind : {"ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS"})
+    if (const auto* p = rec.find_parameter("POINT", kind); p && p->type == c3d::parameter_type::character)
+      for (auto& label : p->as_strings())
+        if (!label.empty()) out.insert(std::move(label));
+  return out;
+}
+
+/// One take as the page shows it.
+struct take {
+  std::string file, label;
+  c3d::recording rec;
+  std::vector<index_type> shown;    ///< clip marker indices drawn (model outputs left out)
+  std::vector<std::string> names;   ///< their names
+  std::set<marker_pair> links;      ///< into `shown`
+  std::vector<index_type> trail;    ///< into `shown`
+  std::size_t model_outputs = 0;
+};
+
+take load_take(const std::string& file) {
+  take t;
+  t.file = file;
+  t.rec = load(file);
+  const auto& c = t.rec.points;
+  if (c.frames() == 0) throw usage_error("\"" + file + "\" has no frames");
+  const auto outputs = model_outputs(t.rec);
+  for (index_type m = 0; m < c.markers(); ++m) {
+    const std::string& stored = std::size_t(m) < t.rec.labels.size() ? t.rec.labels[std::size_t(m)] : c.marker_name(m);
+    if (outputs.contains(stored)) {
+      ++t.model_outputs;
+      continue;
+    }
+    t.shown.push_back(m);
+    t.names.push_back(c.marker_name(m));
+  }
+  if (t.shown.empty()) throw usage_error("\"" + file + "\" has no markers to show");
+  t.links = built_in_links_of(t.names);
+  for (index_type m : splice::hand_markers(c))
+    if (auto it = std::find(t.shown.begin(), t.shown.end(), m); it != t.shown.end())
+      t.trail.push_back(static_cast<index_type>(it - t.shown.begin()));
+  return t;
+}
+
+/// Adds the `--links` pairs ("A-B": full names, or names without the "Subject:" prefix, linked
+/// within each subject). A name may hold '-': every split is tried. Throws naming a marker no
+/// take has.
+void add_user_links(std::vector<take>& takes, const std::string& list) {
+  auto files = [&] {
+    std::string s = takes[0].file;
+    if (takes.size() > 1) s += " or " + takes[1].file;
+    return s;
+  };
+  auto add = [&](const std::string& a, const std::string& b) {
+    const auto la = label_of(a), lb = label_of(b);
+    bool added = false;
+    for (auto& t : takes)
+      for (const auto& [subject, markers] : by_subject(t.names)) {
+        if ((!la.subject.empty() && la.subject != subject) || (!lb.subject.empty() && lb.subject != subject)) continue;
+        const auto ia = markers.find(la.base), ib = markers.find(lb.base);
+        if (ia != markers.end() && ib != markers.end() && ia->second != ib->second) {
+          t.links.insert(std::minmax(ia->second, ib->second));
+          added = true;
+        }
+      }
+    return added;
+  };
+  auto known = [&](const std::string& name) {
+    const auto l = label_of(name);
+    for (const auto& t : takes)
+      for (const auto& [subject, markers] : by_subject(t.names))
+        if ((l.subject.empty() || l.subject == subject) && markers.contains(l.base)) return true;
+    return false;
+  };
+  for (const auto& item : split_names(list)) {
+    bool added = false;
+    std::size_t first_dash = std::string::npos;
+    for (std::size_t d = item.find('-'); d != std::string::npos && !added; d = item.find('-', d + 1)) {
+      if (first_dash == std::string::npos) first_dash = d;
+      if (d > 0 && d + 1 < item.size()) added = add(item.substr(0, d), item.substr(d + 1));
+    }
+    if (added) continue;
+    if (first_dash == std::string::npos || first_dash == 0 || first_dash + 1 == item.size())
+      throw usage_error("--links: \"" + item + "\" is not A-B (two marker names joined by '-')");
+    const std::string a = item.substr(0, first_dash), b = item.substr(first_dash + 1);
+    for (const auto& name : {a, b})
+      if (!known(name)) throw usage_error("--links " + item + ": \"" + name + "\" is not a marker of " + files());
+    throw usage_error("--links " + item + ": no take has both markers");
+  }
+}
+
+/// The vertical axis (0, 1, 2 = x, y, z): the axis along which the head is clearly above the
+/// trunk and pelvis when the names say which markers those are, else POINT:Y_SCREEN, else z.
+int detect_vertical(const take& t, std::string& why) {
+  static const std::set<std::string> top{"LFHD", "RFHD", "LBHD", "RBHD", "BHD", "ARIEL", "C7", "CLAV"};
+  static const std::set<std::string> low{"STRN", "T10",  "LASI", "RASI", "LPSI", "RPSI", "SACR", "LKNE",
+                                         "RKNE", "LANK", "RANK", "LHEE", "RHEE", "LTOE", "RTOE"};
+  std::vector<index_type> up, down;
+  for (std::size_t i = 0; i < t.names.size(); ++i) {
+    const auto base = label_of(t.names[i]).base;
+    if (top.contains(base)) up.push_back(t.shown[i]);
+    if (low.contains(base)) down.push_back(t.shown[i]);
+  }
+  const auto& c = t.rec.points;
+  auto mean_at = [&](index_type row, const std::vector<index_type>& markers) -> std::optional<Eigen::Vector3d> {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (index_type m : markers)
+      if (!c.is_gap(row, m)) {
+        sum += c.position(row, m).cast<double>();
+        ++n;
+      }
+    if (n == 0) return std::nullopt;
+    return sum / n;
+  };
+  if (!up.empty() && !down.empty()) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    const index_type step = std::max<index_type>(1, c.frames() / 500);
+    for (index_type r = 0; r < c.frames(); r += step)
+      if (auto a = mean_at(r, up), b = mean_at(r, down); a && b) d += *a - *b;
+    Eigen::Index axis = 0;
+    d.cwiseAbs().maxCoeff(&axis);
+    const double along = d(axis), across = std::max(std::abs(d((axis + 1) % 3)), std::abs(d((axis + 2) % 3)));
+    if (along > 0 && along > 2 * across) {
+      why = "head above trunk";
+      return static_cast<int>(axis);
+    }
+  }
+  if (const auto* p = t.rec.find_parameter("POINT", "Y_SCREEN"); p && p->type == c3d::parameter_type::character) {
+    const std::string s = upper(p->as_string());
+    for (int axis = 0; axis < 3; ++axis)
+      if (s == std::string("+") + "XYZ"[axis] || s == std::string(1, "XYZ"[axis])) {
+        why = "POINT:Y_SCREEN " + p->as_string();
+        return axis;
+      }
+  }
+  why = "default";
+  return 2;
+}
+
+/// A rate as people write it ("100", "107.5").
+std::string hz(double rate) {
+  std::ostringstream s;
+  s << rate;
+  return s.str();
+}
+
+/// A sign or transition of a spliced sentence, in the first take's frame numbers.
+struct part {
+  std::string kind, name;
+  long first_frame = 0, last_frame = 0;
+};
+
+/// The parts of `gapless splice --annotations` output, checked against the spliced take.
+std::vector<part> read_annotations(const std::string& file, const take& spliced) {
+  std::ifstream in(file);
+  if (!in) throw usage_error("cannot read \"" + file + "\": no such file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw usage_error("\"" + file + "\" is not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("parts") || !j["parts"].is_array())
+    throw usage_error("\"" + file + "\" has no \"parts\" list (write it with gapless splice --annotations)");
+  const auto& c = spliced.rec.points;
+  if (j.contains("rate_hz") && j["rate_hz"].is_number() && j["rate_hz"].get<double>() != c.rate())
+    throw usage_error("\"" + file + "\" is at " + hz(j["rate_hz"].get<double>()) + " Hz but " + spliced.file + " at " +
+                      hz(c.rate()) + " Hz: annotations of another sentence?");
+  std::vector<part> out;
+  int signs = 0;
+  for (const auto& p : j["parts"]) {
+    const auto kind = p.is_object() && p.contains("kind") && p["kind"].is_string() ? p["kind"].get<std::string>() : "";
+    if ((kind != "sign" && kind != "transition") || !p.contains("first_frame") || !p["first_frame"].is_number_integer() ||
+        !p.contains("last_frame") || !p["last_frame"].is_number_integer())
+      throw usage_error("\"" + file + "\": part " + p.dump() +
+                        " is not {\"kind\": \"sign\" or \"transition\", \"first_frame\": N, \"last_frame\": N}");
+    part x{.kind = kind, .name = "", .first_frame = p["first_frame"].get<long>(), .last_frame = p["last_frame"].get<long>()};
+    if (x.first_frame > x.last_frame || x.first_frame < c.first_frame() || x.last_frame > c.frame_number(c.frames() - 1))
+      throw usage_error("\"" + file + "\": " + kind + " at frames " + std::to_string(x.first_frame) + " to " +
+                        std::to_string(x.last_frame) + " is outside " + spliced.file + "'s frames " +
+                        std::to_string(c.first_frame()) + " to " + std::to_string(c.frame_number(c.frames() - 1)));
+    x.name = kind == "sign" ? "sign " + std::to_string(++signs)
+                            : "transition (sign " + std::to_string(signs) + " to " + std::to_string(signs + 1) + ")";
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
+/// `mm` to 0.1 mm, shortest form ("1234.5", "-3", "0.2").
+void append_tenths(std::string& out, double mm) {
+  long long tenths = std::llround(mm * 10.0);
+  if (tenths < 0) out += '-', tenths = -tenths;
+  std::array<char, 24> buffer{};
+  const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), tenths / 10).ptr;
+  out.append(buffer.data(), end);
+  if (tenths % 10 != 0) out += '.', out += static_cast<char>('0' + tenths % 10);
+}
+
+/// Frame-major x, y, z of every shown marker, 0.1 mm, null in gaps (and for values beyond
+/// 1000 km, which no recording means and which would not round to an integer type).
+std::string positions_json(const take& t) {
+  const auto& c = t.rec.points;
+  std::string out;
+  out.reserve(static_cast<std::size_t>(c.frames()) * t.shown.size() * 21 + 2);
+  out += '[';
+  bool first = true;
+  for (index_type r = 0; r < c.frames(); ++r)
+    for (index_type m : t.shown) {
+      const auto p = c.position(r, m);
+      const bool gap = !p.allFinite() || p.cwiseAbs().maxCoeff() > 1e9;
+      for (int a = 0; a < 3; ++a) {
+        if (!first) out += ',';
+        first = false;
+        if (gap) out += "null";
+        else append_tenths(out, double(p(a)));
+      }
+    }
+  out += ']';
+  return out;
+}
+
+std::string dump(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
+/// The page's data block: JSON safe inside <script> ('<' escaped, so no "</script>").
+std::string data_json(const std::vector<take>& takes, const std::vector<part>& parts, const std::string& title,
+                      int vertical, double trail_seconds) {
+  std::string out = "{\"title\":" + dump(title) + ",\"rate\":" + dump(takes[0].rec.points.rate()) +
+                    ",\"vertical\":" + std::to_string(vertical) + ",\"trail_seconds\":" + dump(trail_seconds) +
+                    ",\"parts\":[";
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    out += (i ? "," : "") + dump({{"kind", parts[i].kind},
+                                  {"name", parts[i].name},
+                                  {"first_frame", parts[i].first_frame},
+                                  {"last_frame", parts[i].last_frame}});
+  out += "],\"takes\":[";
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    const auto& t = takes[i];
+    nlohmann::json links = nlohmann::json::array();
+    for (const auto& [a, b] : t.links) links.push_back({a, b});
+    out += std::string(i ? "," : "") + "{\"label\":" + dump(t.label) +
+           ",\"first_frame\":" + std::to_string(t.rec.points.first_frame()) +
+           ",\"frames\":" + std::to_string(t.rec.points.frames()) + ",\"names\":" + dump(t.names) +
+           ",\"links\":" + dump(links) + ",\"trail\":" + dump(t.trail) + ",\"positions\":" + positions_json(t) + "}";
+  }
+  out += "]}";
+  std::string safe;
+  safe.reserve(out.size());
+  for (char ch : out)
+    if (ch == '<') safe += "\\u003c";
+    else safe += ch;
+  return safe;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char ch : s)
+    switch (ch) {
+    case '&': out += "&amp;"; break;
+    case '<': out += "&lt;"; break;
+    case '>': out += "&gt;"; break;
+    case '"': out += "&quot;"; break;
+    default: out += ch;
+    }
+  return out;
+}
+
+/// The template with its one `key` replaced by `value`.
+void fill_in(std::string& page, std::string_view key, const std::string& value) {
+  const auto at = page.find(key);
+  if (at == std::string::npos || page.find(key, at + key.size()) != std::string::npos)
+    throw std::logic_error("view/player.html must hold " + std::string(key) + " exactly once");
+  page.replace(at, key.size(), value);
+}
+
+} // namespace
+
+void add_view(CLI::App& app) {
+  struct options {
+    std::string in, in2, out, labels, annotations, links, title, vertical = "auto";
+    double trail = 1.0;
+  };
+  auto o = std::make_shared<options>();
+  auto* sub = app.add_subcommand("view", "Write a self-contained HTML page that plays one or two takes as stick figures");
+  sub->add_option("IN", o->in, "C3D take to play (the spliced sentence, with --annotations)")->required();
+  sub->add_option("IN2", o->in2, "A second take to play beside it, in step (say the natural sentence)");
+  sub->add_option("-o,--output", o->out, "HTML file to write (never one of the inputs)")->required();
+  sub->add_option("--labels", o->labels, "Names of the takes on the page, comma-separated (default: the file names)");
+  sub->add_option("--annotations", o->annotations,
+                  "gapless splice --annotations JSON of the first take: its transitions are marked on the timeline");
+  sub->add_option("--links", o->links, "More segment lines to draw, as A-B pairs, comma-separated");
+  sub->add_option("--trail", o->trail, "Seconds of trail behind the hand markers (0: trails off)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  sub->add_option("--title", o->title, "Title of the page (default: the labels)");
+  sub->add_option("--vertical", o->vertical, "The vertical axis (auto: the axis the head is above the trunk along, else POINT:Y_SCREEN, else z)")
+      ->check(CLI::IsMember({"auto", "x", "y", "z"}))
+      ->capture_default_str();
+  sub->callback([o] {
+    std::vector<std::string> inputs{o->in};
+    if (!o->in2.empty()) inputs.push_back(o->in2);
+    for (const auto& in : inputs) refuse_to_overwrite(in, o->out);
+    if (!o->annotations.empty()) refuse_to_overwrite(o->annotations, o->out);
+    std::vector<take> takes;
+    for (const auto& in : inputs) takes.push_back(load_take(in));
+    if (takes.size() == 2 && takes[0].rec.points.rate() != takes[1].rec.points.rate())
+      throw usage_error(takes[0].file + " is at " + hz(takes[0].rec.points.rate()) + " Hz and " + takes[1].file +
+                        " at " + hz(takes[1].rec.points.rate()) + " Hz; the player needs one rate for both");
+    const auto labels = split_names(o->labels);
+    if (!o->labels.empty() && labels.size() != takes.size())
+      throw usage_error("--labels names " + std::to_string(labels.size()) + " takes but " + std::to_string(takes.size()) +
+                        " are given");
+    std::string default_title;
+    for (std::size_t i = 0; i < takes.size(); ++i) {
+      takes[i].label = labels.empty() ? std::filesystem::path(takes[i].file).filename().string() : labels[i];
+      default_title += (i ? " vs " : "") + takes[i].label;
+    }
+    add_user_links(takes, o->links);
+    const auto parts = o->annotations.empty() ? std::vector<part>{} : read_annotations(o->annotations, takes[0]);
+    std::string why = "--vertical";
+    const int vertical = o->vertical == "auto" ? detect_vertical(takes[0], why) : o->vertical[0] - 'x';
+    const std::string title = o->title.empty() ? default_title : o->title;
+
+    std::string page(generated::player_html);
+    fill_in(page, "@GAPLESS_TITLE@", html_escape(title));
+    fill_in(page, "@GAPLESS_DATA@", data_json(takes, parts, title, vertical, o->trail));
+    std::ofstream file(o->out, std::ios::binary);
+    file << page;
+    file.close();
+    if (!file) throw usage_error("cannot write \"" + o->out + "\"");
+
+    std::ostringstream size;
+    size << std::fixed << std::setprecision(1) << double(page.size()) / 1e6 << " MB";
+    std::cout << "wrote " << o->out << " (" << size.str() << "): " << takes.size()
+              << (takes.size() == 1 ? " take" : " takes") << " at " << takes[0].rec.points.rate()
+              << " Hz, vertical axis " << "xyz"[vertical] << " (" << why << ")\n";
+    for (const auto& t : takes) {
+      std::cout << "  " << t.label << ": " << t.rec.points.frames() << " frames, " << t.names.size() << " markers, "
+                << t.links.size() << " links, trails on";
+      for (index_type m : t.trail) std::cout << ' ' << t.names[std::size_t(m)];
+      if (t.model_outputs) std::cout << " (" << t.model_outputs << " model outputs left out)";
+      std::cout << '\n';
+    }
+    if (!parts.empty())
+      std::cout << "  " << parts.size() << " parts from " << o->annotations << ", "
+                << std::count_if(parts.begin(), parts.end(), [](const part& p) { return p.kind == "transition"; })
+                << " of them transitions\n";
+  });
+}
+
+} // namespace gapless::cli
