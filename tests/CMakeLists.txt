@@ -32,6 +32,8 @@ if(TARGET gapless-cli)
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:gapless-cli> $<TARGET_FILE:gapless-demo-clip>
              ${GAPLESS_C3D_DATA_DIR})
+    # Exit status 77: skipped (view_test.sh when no Chromium is installed).
+    set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
   endforeach()
 endif()
 
