@@ -77,6 +77,19 @@ assert d["title"] == "spliced </script> vs natural" and d["trail_seconds"] == 0.
 for t in d["takes"]:
     assert sorted((t["names"].index("CLAV"), t["names"].index("RFIN"))) in t["links"], t["links"]
 PY
+check "every one of the synthetic signer's 41 markers is linked into the figure" bash -c \
+  "'$gapless' synth '$work/synth' >/dev/null && '$gapless' view '$work/synth/cat.truth.c3d' -o '$work/synth.html' >/dev/null &&
+   python3 - '$work/synth.html' <<'PY'
+import json, re, sys
+page = open(sys.argv[1]).read()
+t = json.loads(re.search(r'id=\"gapless-data\">(.*?)</script>', page, re.S).group(1))['takes'][0]
+names = t['names']
+links = {tuple(sorted((names[a], names[b]))) for a, b in t['links']}
+assert len(names) == 41 and {n for l in links for n in l} == set(names), sorted(set(names) - {n for l in links for n in l})
+for pair in ['LFHD-RFHD', 'BHD-C7', 'C7-T10', 'CLAV-STRN', 'LELB-LSHO', 'LELB-LWRA', 'LHAND-LWRB', 'LIDX1-LIDX3',
+             'LTHM1-LTHM2', 'LTHM2-LTHM3', 'RPNK1-RPNK3', 'RHAND-RIDX1']:
+    assert tuple(pair.split('-')) in links, pair
+PY"
 fails_with "two takes at different rates name both" "raw.c3d is at 100 Hz and .*fast.c3d at 120 Hz" \
   "$gapless" view "$work/raw.c3d" "$work/fast.c3d" -o "$work/x.html"
 fails_with "an unknown link marker is named" '"NOPE" is not a marker of' \
