@@ -4,7 +4,7 @@
 #   make bench   build and run the benchmarks (Google Benchmark)
 JOBS ?= 2
 BUILD_PACKAGES := cmake make g++ libeigen3-dev libcli11-dev nlohmann-json3-dev
-TEST_PACKAGES  := $(BUILD_PACKAGES) doctest-dev
+TEST_PACKAGES  := $(BUILD_PACKAGES) doctest-dev chromium
 BENCH_PACKAGES := $(BUILD_PACKAGES) libbenchmark-dev libboost-dev libgsl-dev
 DEMO_DIR ?= demo-output
 
@@ -22,13 +22,13 @@ test-release:
 	@.ci/ensure-packages $(TEST_PACKAGES)
 	cmake --preset release -DGAPLESS_BUILD_TESTS=ON
 	cmake --build --preset release -j$(JOBS)
-	ctest --preset release -j$(JOBS)
+	GAPLESS_REQUIRE_BROWSER=1 ctest --preset release -j$(JOBS)
 
 test-asan:
 	@.ci/ensure-packages $(TEST_PACKAGES)
 	cmake --preset asan
 	cmake --build --preset asan -j$(JOBS)
-	ctest --preset asan -j$(JOBS)
+	GAPLESS_REQUIRE_BROWSER=1 ctest --preset asan -j$(JOBS)
 
 bench:
 	@.ci/ensure-packages $(BENCH_PACKAGES)

@@ -2,7 +2,7 @@
 // gapless demo OUTDIR [--seed N] [--methods A,B,...] — the whole mission on the synthetic
 // signer: synth → clean → segment → splice every noun + adjective pair with several
 // transition policies → compare each with the natural take; C3D files, a JSON report,
-// figures and players in OUTDIR, and the comparison table on the terminal.
+// SVG figures and HTML players in OUTDIR, and the comparison table on the terminal.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +26,7 @@
 #include "segment.hpp"
 #include "synth_files.hpp"
 #include "transitions.hpp"
+#include "view.hpp"
 
 namespace gapless::cli {
 
@@ -262,6 +263,24 @@ void add_demo(CLI::App& app) {
       }
     }
     std::cout << "[plot] " << drawn << " figures in " << figures.string() << '\n';
+
+    // 7. Players: every pair spliced beside natural, in step, to watch at 100 % and 25 %.
+    const fs::path players = dir / "players";
+    fs::create_directories(players);
+    std::ostringstream view_log;
+    for (const auto& [noun, adjective] : synth::natural_pairs()) {
+      const std::string pair = synth::take_name({noun, adjective});
+      view_request r;
+      r.in = (spliced_dir / (pair + "." + shown + ".c3d")).string();
+      r.in2 = (natural_dir / (pair + ".c3d")).string();
+      r.out = (players / (pair + ".html")).string();
+      r.labels = "spliced (" + shown + "),natural";
+      r.annotations = (spliced_dir / (pair + "." + shown + ".json")).string();
+      r.title = pair + ": spliced (" + shown + ") vs natural";
+      write_view(r, view_log);
+    }
+    std::cout << "[view] " << synth::natural_pairs().size() << " players (spliced beside natural) in " << players.string()
+              << '\n';
     print_table(std::cout, methods, rows, synth::natural_pairs().size());
 
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

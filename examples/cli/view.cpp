@@ -27,6 +27,7 @@
 #include <gapless/splice.hpp>
 
 #include "cli.hpp"
+#include "view.hpp"
 #include "methods.hpp"
 #include "view/player_html.hpp" // generated from examples/view/player.html
 
@@ -402,12 +403,59 @@ void fill_in(std::string& page, std::string_view key, const std::string& value) 
 
 } // namespace
 
+void write_view(const view_request& r, std::ostream& log) {
+  std::vector<std::string> inputs{r.in};
+  if (!r.in2.empty()) inputs.push_back(r.in2);
+  for (const auto& in : inputs) refuse_to_overwrite(in, r.out);
+  if (!r.annotations.empty()) refuse_to_overwrite(r.annotations, r.out);
+  std::vector<take> takes;
+  for (const auto& in : inputs) takes.push_back(load_take(in));
+  if (takes.size() == 2 && takes[0].rec.points.rate() != takes[1].rec.points.rate())
+    throw usage_error(takes[0].file + " is at " + hz(takes[0].rec.points.rate()) + " Hz and " + takes[1].file +
+                      " at " + hz(takes[1].rec.points.rate()) + " Hz; the player needs one rate for both");
+  const auto labels = split_names(r.labels);
+  if (!r.labels.empty() && labels.size() != takes.size())
+    throw usage_error("--labels names " + std::to_string(labels.size()) + " takes but " + std::to_string(takes.size()) +
+                      " are given");
+  std::string default_title;
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    takes[i].label = labels.empty() ? std::filesystem::path(takes[i].file).filename().string() : labels[i];
+    default_title += (i ? " vs " : "") + takes[i].label;
+  }
+  add_user_links(takes, r.links);
+  const auto parts = r.annotations.empty() ? std::vector<part>{} : read_annotations(r.annotations, takes[0]);
+  std::string why = "--vertical";
+  const int vertical = r.vertical == "auto" ? detect_vertical(takes[0], why) : r.vertical[0] - 'x';
+  const std::string title = r.title.empty() ? default_title : r.title;
+
+  std::string page(generated::player_html);
+  fill_in(page, "@GAPLESS_TITLE@", html_escape(title));
+  fill_in(page, "@GAPLESS_DATA@", data_json(takes, parts, title, vertical, r.trail));
+  std::ofstream file(r.out, std::ios::binary);
+  file << page;
+  file.close();
+  if (!file) throw usage_error("cannot write \"" + r.out + "\"");
+
+  std::ostringstream size;
+  size << std::fixed << std::setprecision(1) << double(page.size()) / 1e6 << " MB";
+  log << "wrote " << r.out << " (" << size.str() << "): " << takes.size()
+            << (takes.size() == 1 ? " take" : " takes") << " at " << takes[0].rec.points.rate()
+            << " Hz, vertical axis " << "xyz"[vertical] << " (" << why << ")\n";
+  for (const auto& t : takes) {
+    log << "  " << t.label << ": " << t.rec.points.frames() << " frames, " << t.names.size() << " markers, "
+              << t.links.size() << " links, trails on";
+    for (index_type m : t.trail) log << ' ' << t.names[std::size_t(m)];
+    if (t.model_outputs) log << " (" << t.model_outputs << " model outputs left out)";
+    log << '\n';
+  }
+  if (!parts.empty())
+    log << "  " << parts.size() << " parts from " << r.annotations << ", "
+              << std::count_if(parts.begin(), parts.end(), [](const part& p) { return p.kind == "transition"; })
+              << " of them transitions\n";
+}
+
 void add_view(CLI::App& app) {
-  struct options {
-    std::string in, in2, out, labels, annotations, links, title, vertical = "auto";
-    double trail = 1.0;
-  };
-  auto o = std::make_shared<options>();
+  auto o = std::make_shared<view_request>();
   auto* sub = app.add_subcommand("view", "Write a self-contained HTML page that plays one or two takes as stick figures");
   sub->add_option("IN", o->in, "C3D take to play (the spliced sentence, with --annotations)")->required();
   sub->add_option("IN2", o->in2, "A second take to play beside it, in step (say the natural sentence)");
@@ -423,56 +471,7 @@ void add_view(CLI::App& app) {
   sub->add_option("--vertical", o->vertical, "The vertical axis (auto: the axis the head is above the trunk along, else POINT:Y_SCREEN, else z)")
       ->check(CLI::IsMember({"auto", "x", "y", "z"}))
       ->capture_default_str();
-  sub->callback([o] {
-    std::vector<std::string> inputs{o->in};
-    if (!o->in2.empty()) inputs.push_back(o->in2);
-    for (const auto& in : inputs) refuse_to_overwrite(in, o->out);
-    if (!o->annotations.empty()) refuse_to_overwrite(o->annotations, o->out);
-    std::vector<take> takes;
-    for (const auto& in : inputs) takes.push_back(load_take(in));
-    if (takes.size() == 2 && takes[0].rec.points.rate() != takes[1].rec.points.rate())
-      throw usage_error(takes[0].file + " is at " + hz(takes[0].rec.points.rate()) + " Hz and " + takes[1].file +
-                        " at " + hz(takes[1].rec.points.rate()) + " Hz; the player needs one rate for both");
-    const auto labels = split_names(o->labels);
-    if (!o->labels.empty() && labels.size() != takes.size())
-      throw usage_error("--labels names " + std::to_string(labels.size()) + " takes but " + std::to_string(takes.size()) +
-                        " are given");
-    std::string default_title;
-    for (std::size_t i = 0; i < takes.size(); ++i) {
-      takes[i].label = labels.empty() ? std::filesystem::path(takes[i].file).filename().string() : labels[i];
-      default_title += (i ? " vs " : "") + takes[i].label;
-    }
-    add_user_links(takes, o->links);
-    const auto parts = o->annotations.empty() ? std::vector<part>{} : read_annotations(o->annotations, takes[0]);
-    std::string why = "--vertical";
-    const int vertical = o->vertical == "auto" ? detect_vertical(takes[0], why) : o->vertical[0] - 'x';
-    const std::string title = o->title.empty() ? default_title : o->title;
-
-    std::string page(generated::player_html);
-    fill_in(page, "@GAPLESS_TITLE@", html_escape(title));
-    fill_in(page, "@GAPLESS_DATA@", data_json(takes, parts, title, vertical, o->trail));
-    std::ofstream file(o->out, std::ios::binary);
-    file << page;
-    file.close();
-    if (!file) throw usage_error("cannot write \"" + o->out + "\"");
-
-    std::ostringstream size;
-    size << std::fixed << std::setprecision(1) << double(page.size()) / 1e6 << " MB";
-    std::cout << "wrote " << o->out << " (" << size.str() << "): " << takes.size()
-              << (takes.size() == 1 ? " take" : " takes") << " at " << takes[0].rec.points.rate()
-              << " Hz, vertical axis " << "xyz"[vertical] << " (" << why << ")\n";
-    for (const auto& t : takes) {
-      std::cout << "  " << t.label << ": " << t.rec.points.frames() << " frames, " << t.names.size() << " markers, "
-                << t.links.size() << " links, trails on";
-      for (index_type m : t.trail) std::cout << ' ' << t.names[std::size_t(m)];
-      if (t.model_outputs) std::cout << " (" << t.model_outputs << " model outputs left out)";
-      std::cout << '\n';
-    }
-    if (!parts.empty())
-      std::cout << "  " << parts.size() << " parts from " << o->annotations << ", "
-                << std::count_if(parts.begin(), parts.end(), [](const part& p) { return p.kind == "transition"; })
-                << " of them transitions\n";
-  });
+  sub->callback([o] { write_view(*o, std::cout); });
 }
 
 } // namespace gapless::cli

@@ -63,6 +63,9 @@ check "demo: figures of every pair spliced vs natural, and of a repair, as SVG" 
   "[ \$(ls '$work/demo/figures'/*.svg | wc -l) -eq 13 ] &&
    $py -c 'import xml.etree.ElementTree as E; r=E.parse(\"$work/demo/figures/cat-black.trajectories.svg\").getroot(); assert r.tag.endswith(\"svg\")' &&
    grep -q 'transition 1' '$work/demo/figures/table-wooden.trajectories.svg' && [ -f '$work/demo/natural/cat-black.c3d' ]"
+check "demo: a self-contained player of every pair, spliced beside natural" bash -c \
+  "[ \$(ls '$work/demo/players'/*.html | wc -l) -eq 6 ] && grep -q 'spliced (spline)' '$work/demo/players/cat-black.html' &&
+   ! grep -Eq '(src|href)=\"?https?:' '$work/demo/players/cat-black.html'"
 fails_with "demo refuses an unknown method" "unknown method" "$gapless" demo "$work/bad" --methods spline,nope
 fails_with "synth needs a folder" "OUTDIR" "$gapless" synth
 
