@@ -82,35 +82,10 @@ std::vector<std::string> chosen_markers(const take& first, const std::string& li
 
 /// The transitions of a `gapless splice --annotations` file, as rows of `first`.
 std::vector<transition> read_transitions(const std::string& path, const take& first) {
-  std::ifstream in(path);
-  if (!in) throw usage_error("cannot read \"" + path + "\": no such file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw usage_error("\"" + path + "\" is not valid JSON: " + e.what());
-  }
-  if (!j.is_object() || !j.contains("parts") || !j["parts"].is_array())
-    throw usage_error("\"" + path + "\" has no \"parts\" array (write one with gapless splice --annotations)");
-  const auto& c = first.points;
   std::vector<transition> out;
-  try {
-    for (const auto& part : j["parts"]) {
-      if (part.at("kind").get<std::string>() != "transition") continue;
-      const long first_frame = part.at("first_frame").get<long>(), last_frame = part.at("last_frame").get<long>();
-      const index_type begin = first_frame - c.first_frame(), end = last_frame - c.first_frame() + 1;
-      if (end <= begin) continue; // a transition of no frames
-      const long number = part.value("index", static_cast<long>(out.size())) + 1;
-      if (begin < 0 || end > c.frames())
-        throw usage_error("transition " + std::to_string(number) + " of \"" + path + "\" (frames " +
-                          std::to_string(first_frame) + ":" + std::to_string(last_frame) + ") is outside " + first.file +
-                          "'s frames " + std::to_string(c.first_frame()) + ":" +
-                          std::to_string(c.frame_number(c.frames() - 1)) + "; the annotations belong to another take");
-      out.push_back({number, {begin, end}});
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw usage_error("\"" + path + "\": a part is not {kind, first_frame, last_frame}: " + e.what());
-  }
+  for (const auto& p : read_sentence_parts(path, first.points, first.file))
+    if (p.kind == "transition")
+      out.push_back({p.index + 1, {p.first_frame - first.points.first_frame(), p.last_frame - first.points.first_frame() + 1}});
   return out;
 }
 

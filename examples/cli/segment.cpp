@@ -2,6 +2,7 @@
 // gapless segment IN.c3d [--rule speed|space] [--hands A,B] [--range FIRST:LAST]
 //                 [--space-fraction F] [--vertical x|y|z] [--json]
 // — where the sign starts and ends in a take recorded from and back to rest, and why.
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -39,6 +40,43 @@ nlohmann::json sentence_json(const splice::sentence<double>& s, const std::vecto
                                  : nlohmann::json{{"take", takes[std::size_t(f.sign)]},
                                                   {"frame", signs[std::size_t(f.sign)].take.frame_number(f.row)}});
   return {{"rate_hz", s.clip.rate()}, {"parts", parts}, {"sources", sources}, {"notes", s.notes}};
+}
+
+std::vector<sentence_part> read_sentence_parts(const std::string& path, const clip<double>& take,
+                                               const std::string& take_file) {
+  std::ifstream in(path);
+  if (!in) throw usage_error("cannot read \"" + path + "\": no such file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw usage_error("\"" + path + "\" is not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("parts") || !j["parts"].is_array())
+    throw usage_error("\"" + path + "\" has no \"parts\" array (write one with gapless splice --annotations)");
+  if (j.contains("rate_hz") && j["rate_hz"].is_number() && j["rate_hz"].get<double>() != take.rate())
+    throw usage_error("\"" + path + "\" is at " + nlohmann::json(j["rate_hz"].get<double>()).dump() + " Hz but " +
+                      take_file + " at " + nlohmann::json(take.rate()).dump() + " Hz: annotations of another sentence?");
+  const long first = take.first_frame(), last = take.frame_number(take.frames() - 1);
+  std::vector<sentence_part> out;
+  long signs = 0, transitions = 0;
+  for (const auto& p : j["parts"]) {
+    const auto kind = p.is_object() && p.contains("kind") && p["kind"].is_string() ? p["kind"].get<std::string>() : "";
+    if ((kind != "sign" && kind != "transition") || !p.contains("first_frame") || !p["first_frame"].is_number_integer() ||
+        !p.contains("last_frame") || !p["last_frame"].is_number_integer())
+      throw usage_error("\"" + path + "\": part " + p.dump() +
+                        " is not {\"kind\": \"sign\" or \"transition\", \"first_frame\": N, \"last_frame\": N}");
+    sentence_part x{kind, kind == "sign" ? signs++ : transitions++, p["first_frame"].get<long>(), p["last_frame"].get<long>()};
+    if (p.contains("index") && p["index"].is_number_integer()) x.index = p["index"].get<long>();
+    if (x.last_frame == x.first_frame - 1) continue; // a transition of no frames
+    if (x.first_frame > x.last_frame || x.first_frame < first || x.last_frame > last)
+      throw usage_error(kind + " " + std::to_string(x.index + 1) + " of \"" + path + "\" (frames " +
+                        std::to_string(x.first_frame) + ":" + std::to_string(x.last_frame) + ") is outside " + take_file +
+                        "'s frames " + std::to_string(first) + ":" + std::to_string(last) +
+                        "; the annotations belong to another take");
+    out.push_back(std::move(x));
+  }
+  return out;
 }
 
 std::pair<index_type, index_type> rows_of_range(const std::string& range, const clip<double>& take) {

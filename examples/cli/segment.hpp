@@ -38,4 +38,18 @@ nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boun
 nlohmann::json sentence_json(const splice::sentence<double>& s, const std::vector<std::string>& takes,
                              const std::vector<splice::sign<double>>& signs);
 
+/// One part of a spliced sentence, as `sentence_json` writes it (frame numbers of the
+/// sentence; a transition of no frames has last_frame = first_frame − 1).
+struct sentence_part {
+  std::string kind; ///< "sign" or "transition"
+  long index = 0;   ///< the sign's number from 0, or the transition's (after sign `index`)
+  long first_frame = 0, last_frame = 0;
+};
+
+/// The parts of a `gapless splice --annotations` file written for `take` (named `take_file`
+/// in errors), transitions of no frames left out. A usage_error when the file is missing,
+/// not JSON, has no "parts", is at another rate, or a part is malformed or outside the take.
+std::vector<sentence_part> read_sentence_parts(const std::string& path, const clip<double>& take,
+                                               const std::string& take_file);
+
 } // namespace gapless::cli

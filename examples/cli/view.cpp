@@ -27,6 +27,7 @@
 #include <gapless/splice.hpp>
 
 #include "cli.hpp"
+#include "segment.hpp"
 #include "view.hpp"
 #include "methods.hpp"
 #include "view/player_html.hpp" // generated from examples/view/player.html
@@ -281,37 +282,12 @@ struct part {
 
 /// The parts of `gapless splice --annotations` output, checked against the spliced take.
 std::vector<part> read_annotations(const std::string& file, const take& spliced) {
-  std::ifstream in(file);
-  if (!in) throw usage_error("cannot read \"" + file + "\": no such file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw usage_error("\"" + file + "\" is not valid JSON: " + e.what());
-  }
-  if (!j.is_object() || !j.contains("parts") || !j["parts"].is_array())
-    throw usage_error("\"" + file + "\" has no \"parts\" list (write it with gapless splice --annotations)");
-  const auto& c = spliced.rec.points;
-  if (j.contains("rate_hz") && j["rate_hz"].is_number() && j["rate_hz"].get<double>() != c.rate())
-    throw usage_error("\"" + file + "\" is at " + hz(j["rate_hz"].get<double>()) + " Hz but " + spliced.file + " at " +
-                      hz(c.rate()) + " Hz: annotations of another sentence?");
   std::vector<part> out;
-  int signs = 0;
-  for (const auto& p : j["parts"]) {
-    const auto kind = p.is_object() && p.contains("kind") && p["kind"].is_string() ? p["kind"].get<std::string>() : "";
-    if ((kind != "sign" && kind != "transition") || !p.contains("first_frame") || !p["first_frame"].is_number_integer() ||
-        !p.contains("last_frame") || !p["last_frame"].is_number_integer())
-      throw usage_error("\"" + file + "\": part " + p.dump() +
-                        " is not {\"kind\": \"sign\" or \"transition\", \"first_frame\": N, \"last_frame\": N}");
-    part x{.kind = kind, .name = "", .first_frame = p["first_frame"].get<long>(), .last_frame = p["last_frame"].get<long>()};
-    if (x.first_frame > x.last_frame || x.first_frame < c.first_frame() || x.last_frame > c.frame_number(c.frames() - 1))
-      throw usage_error("\"" + file + "\": " + kind + " at frames " + std::to_string(x.first_frame) + " to " +
-                        std::to_string(x.last_frame) + " is outside " + spliced.file + "'s frames " +
-                        std::to_string(c.first_frame()) + " to " + std::to_string(c.frame_number(c.frames() - 1)));
-    x.name = kind == "sign" ? "sign " + std::to_string(++signs)
-                            : "transition (sign " + std::to_string(signs) + " to " + std::to_string(signs + 1) + ")";
-    out.push_back(std::move(x));
-  }
+  for (const auto& p : read_sentence_parts(file, spliced.rec.points, spliced.file))
+    out.push_back({p.kind,
+                   p.kind == "sign" ? "sign " + std::to_string(p.index + 1)
+                                    : "transition (sign " + std::to_string(p.index + 1) + " to " + std::to_string(p.index + 2) + ")",
+                   p.first_frame, p.last_frame});
   return out;
 }
 

@@ -1,22 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the gapless command-line tool.
 # Usage: cli_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
-set -uo pipefail
-gapless=$1 demo_clip=$2 data=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0 failed=0
-check() { # check NAME COMMAND...: the command must succeed
-  local name=$1; shift
-  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name"; cat "$work/out" "$work/err"; fi
-}
-fails_with() { # fails_with NAME TEXT COMMAND...: exit status 1 and TEXT on stderr
-  local name=$1 text=$2; shift 2
-  "$@" >"$work/out" 2>"$work/err"; local rc=$?
-  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name (exit $rc)"; cat "$work/out" "$work/err"; fi
-}
+source "$(dirname "$0")/harness.sh" "$@"
 
 "$demo_clip" "$work/raw.c3d" >/dev/null || { echo "demo clip failed"; echo "0 passed, 1 failed"; exit 1; }
 cp "$work/raw.c3d" "$work/raw.copy"
@@ -141,5 +126,9 @@ else
   echo "SKIPPED: real-recording CLI checks ($data is absent)"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+check "plot and view read the annotations of a splice whose transition has no frames" bash -c \
+  "'$gapless' splice --no-trim --no-align --frames 0 --method spline '$work/raw.c3d' '$work/second.c3d' -o '$work/ab0.c3d' --annotations '$work/ab0.json' >/dev/null &&
+   '$gapless' plot '$work/ab0.c3d' --annotations '$work/ab0.json' -o '$work/ab0.svg' >/dev/null &&
+   '$gapless' view '$work/ab0.c3d' --annotations '$work/ab0.json' -o '$work/ab0.html' | grep -q '2 parts'"
+
+finish

@@ -2,22 +2,7 @@
 # End-to-end tests of `gapless plot`: the SVG parses, holds what the options ask for, never
 # draws across a gap, is the same on every run, and the errors say what is wrong.
 # Usage: plot_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
-set -uo pipefail
-gapless=$1 demo_clip=$2 data=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0 failed=0
-check() { # check NAME COMMAND...: the command must succeed
-  local name=$1; shift
-  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name"; cat "$work/out" "$work/err"; fi
-}
-fails_with() { # fails_with NAME TEXT COMMAND...: exit status 1 and TEXT on stderr
-  local name=$1 text=$2; shift 2
-  "$@" >"$work/out" 2>"$work/err"; local rc=$?
-  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name (exit $rc)"; cat "$work/out" "$work/err"; fi
-}
+source "$(dirname "$0")/harness.sh" "$@"
 
 # Reads the figures back: python3 "$svg" COMMAND FILE ARGS... exits non-zero with the reason.
 svg=$work/svg_check.py
@@ -295,5 +280,4 @@ else
   echo "SKIPPED: real-recording plot checks ($data is absent)"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

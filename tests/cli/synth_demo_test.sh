@@ -2,23 +2,8 @@
 # End-to-end tests of `gapless synth` (the synthetic signer's takes and their ground truth)
 # and `gapless demo` (the whole pipeline on them).
 # Usage: synth_demo_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
-set -uo pipefail
-gapless=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0 failed=0
-check() { # check NAME COMMAND...: the command must succeed
-  local name=$1; shift
-  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name"; cat "$work/out" "$work/err"; fi
-}
-fails_with() { # fails_with NAME TEXT COMMAND...: exit status 1 and TEXT on stderr
-  local name=$1 text=$2; shift 2
-  "$@" >"$work/out" 2>"$work/err"; local rc=$?
-  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name (exit $rc)"; cat "$work/out" "$work/err"; fi
-}
-py=/usr/bin/python3
+source "$(dirname "$0")/harness.sh" "$@"
+py=python3
 
 check "synth writes 13 takes with their ground truth" bash -c \
   "'$gapless' synth '$work/s1' --seed 4 >/dev/null && [ \$(ls '$work/s1'/*.truth.c3d | wc -l) -eq 13 ] &&
@@ -69,5 +54,4 @@ check "demo: a self-contained player of every pair, spliced beside natural" bash
 fails_with "demo refuses an unknown method" "unknown method" "$gapless" demo "$work/bad" --methods spline,nope
 fails_with "synth needs a folder" "OUTDIR" "$gapless" synth
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

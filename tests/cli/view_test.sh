@@ -4,22 +4,7 @@
 # Usage: view_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
 # Without Chromium the browser checks cannot run: exit 77 (ctest: skipped), or a failure when
 # GAPLESS_REQUIRE_BROWSER=1. CHROMIUM=/path/to/chromium picks the browser.
-set -uo pipefail
-gapless=$1 demo_clip=$2 data=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0 failed=0
-check() { # check NAME COMMAND...: the command must succeed
-  local name=$1; shift
-  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name"; cat "$work/out" "$work/err"; fi
-}
-fails_with() { # fails_with NAME TEXT COMMAND...: exit status 1 and TEXT on stderr
-  local name=$1 text=$2; shift 2
-  "$@" >"$work/out" 2>"$work/err"; local rc=$?
-  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAILED: $name (exit $rc)"; cat "$work/out" "$work/err"; fi
-}
+source "$(dirname "$0")/harness.sh" "$@"
 
 "$demo_clip" "$work/raw.c3d" >/dev/null && "$demo_clip" "$work/second.c3d" --seed 2 >/dev/null ||
   { echo "demo clip failed"; echo "0 passed, 1 failed"; exit 1; }
@@ -262,5 +247,4 @@ while IFS= read -r line; do
 done <<<"$results"
 echo "browser checks took $(( $(date +%s) - started )) s"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

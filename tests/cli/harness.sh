@@ -1,0 +1,23 @@
+# Shared by the CLI test scripts (sourced, not run): the arguments every script gets, a
+# scratch folder removed on exit, and the two checks with their counters.
+# Usage in a script: source "$(dirname "$0")/harness.sh" "$@"   …checks…   finish
+set -uo pipefail
+gapless=$1 demo_clip=${2:-} data=${3:-}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0 failed=0
+check() { # check NAME COMMAND...: the command must succeed
+  local name=$1; shift
+  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAILED: $name"; cat "$work/out" "$work/err"; fi
+}
+fails_with() { # fails_with NAME TEXT COMMAND...: exit status 1 and TEXT on stderr
+  local name=$1 text=$2; shift 2
+  "$@" >"$work/out" 2>"$work/err"; local rc=$?
+  if [ $rc -eq 1 ] && grep -q -- "$text" "$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAILED: $name (exit $rc)"; cat "$work/out" "$work/err"; fi
+}
+finish() { # the summary line; the exit status says whether every check passed
+  echo "$passed passed, $failed failed"
+  [ "$failed" -eq 0 ]
+}
