@@ -117,7 +117,7 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
   index_type total = ready[0].frames();
   for (std::size_t i = 1; i < ready.size(); ++i) {
     double travel = 0, resting_travel = 0;
-    bool seen = false;
+    bool seen = false, counted = false;
     std::string resting;
     for (index_type m : hands) {
       const auto [p0, p1] = detail::junction_ends(ready[i - 1], ready[i], m);
@@ -129,9 +129,10 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
         resting_travel = std::max(resting_travel, d);
       } else {
         travel = std::max(travel, d);
+        counted = true;
       }
     }
-    const bool all_rest = seen && travel == 0 && !resting.empty();
+    const bool all_rest = seen && !counted;
     if (all_rest) travel = resting_travel;
     const index_type n = duration.frames(junction{travel, ready[0].take.rate()});
     expects(n >= 0, [&] { return "concatenate: the duration model gave " + std::to_string(n) + " frames"; });
