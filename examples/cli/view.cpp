@@ -44,10 +44,7 @@ struct marker_label {
   std::string subject, base;
 };
 
-std::string upper(std::string s) {
-  for (char& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
+using splice::detail::upper; // one upper-casing for marker names, as hand_markers matches them
 
 marker_label label_of(const std::string& name) {
   const auto colon = name.rfind(':');
