@@ -74,7 +74,7 @@ pca_frame make_pca_frame(const clip<Real>& raw, const std::vector<bool>& to_fill
     auto& miss = f.missing[static_cast<std::size_t>(m)];
     unsigned char any = 0;
     for (index_type r = 0; r < n; ++r) {
-      const unsigned char gap = std::isnan(x[r]) | std::isnan(y[r]) | std::isnan(z[r]);
+      const unsigned char gap = static_cast<unsigned char>(int(std::isnan(x[r])) | int(std::isnan(y[r])) | int(std::isnan(z[r])));
       miss[static_cast<std::size_t>(r)] = gap;
       any |= gap;
     }

@@ -158,8 +158,12 @@ void lanes_block_portable(const sos<Real>& filter, Real* z0, Real* z1, Real* row
       Real* w1 = z1 + s * L;
       // A loop of uniform vector loads and stores; fully unrolled and SLP-packed it would
       // mix widths and stall on store forwarding.
+#if defined(__clang__)
+#pragma clang loop unroll(disable)
+#elif defined(__GNUC__)
 #pragma GCC unroll 1
 #pragma GCC ivdep
+#endif
       for (std::size_t l = 0; l < L; ++l) {
         const Real v = row[l];
         const Real y = b0 * v + w0[l];

@@ -106,7 +106,7 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
   out.begin = out.movement_begin = 0;
   out.end = out.movement_end = n;
   if (o.manual) {
-    const auto [b, e] = *o.manual;
+    const index_type b = o.manual->first, e = o.manual->second; // named, so lambdas may capture them (C++20 bindings: not before clang 16)
     expects(0 <= b && b < e && e <= n, [&] {
       return "find_sign_boundaries: manual rows [" + std::to_string(b) + ", " + std::to_string(e) +
              ") are not a non-empty range inside the take's " + std::to_string(n) + " frames";
