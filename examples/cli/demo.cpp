@@ -156,10 +156,12 @@ void add_demo(CLI::App& app) {
       clean[t.name] = std::move(cleaned.points);
     }
     double repair_mean = 0;
-    for (const auto& r : repair) repair_mean += r["error_mean_mm"].get<double>();
+    std::size_t measured = 0;
+    for (const auto& r : repair)
+      if (r["error_mean_mm"].is_number()) repair_mean += r["error_mean_mm"].get<double>(), ++measured;
     std::cout << "[clean] " << session.size() << " takes repaired (relabel, fill, despike, 6 Hz low-pass, floor, heading): "
               << "mean distance to the ground truth " << std::fixed << std::setprecision(2)
-              << repair_mean / double(repair.size()) << " mm; log in " << (clean_dir / "clean.log").string() << '\n'
+              << repair_mean / double(std::max<std::size_t>(measured, 1)) << " mm; log in " << (clean_dir / "clean.log").string() << '\n'
               << std::defaultfloat << std::setprecision(6);
 
     // 3. Where each sign is: in the isolated takes, and the sentence in the natural ones.
