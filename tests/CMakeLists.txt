@@ -32,8 +32,13 @@ if(TARGET gapless-cli)
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:gapless-cli> $<TARGET_FILE:gapless-demo-clip>
              ${GAPLESS_C3D_DATA_DIR})
-    # Exit status 77: skipped (view_test.sh when no Chromium is installed).
+    # Exit status 77: skipped (view_test.sh when no Chromium is installed, recordings_test.sh
+    # without the shared recordings).
     set_tests_properties(cli_${name} PROPERTIES SKIP_RETURN_CODE 77)
+    # Under the sanitizers the scripts that can run a smaller sample do (GAPLESS_QUICK).
+    if(CMAKE_CXX_FLAGS MATCHES "sanitize")
+      set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT GAPLESS_QUICK=1)
+    endif()
   endforeach()
 endif()
 

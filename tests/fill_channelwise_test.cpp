@@ -142,7 +142,9 @@ TEST_CASE_TEMPLATE("fill_gaps: edge policies", Real, float, double) {
   const auto extrapolated = fill_gaps(raw, method{}, {.edges = edge_policy::extrapolate});
   CHECK(all_valid(extrapolated.filled, 0, 0, 200));
   CHECK(extrapolated.report.left_gaps() == 0);
-  for (Index r : {0, 199}) CHECK((extrapolated.filled.position(r, 0) - truth.position(r, 0)).norm() < Real(0.5));
+  // Damped (fill_options::extrapolation_damping_frames = τ): k frames out it lags the end
+  // piece by about v·k²/(2τ) — under 1 mm here, where v is about 1 mm per frame.
+  for (Index r : {0, 199}) CHECK((extrapolated.filled.position(r, 0) - truth.position(r, 0)).norm() < Real(1.2));
   CHECK(valid_samples_unchanged(raw, extrapolated.filled));
 
   // max_gap_frames limits edge gaps too.

@@ -190,7 +190,8 @@ TEST_CASE_TEMPLATE("PCA fill rebuilds correlated markers, meets the gap ends, de
   const auto filled = fill::fill_gaps(raw, fill::pca{});
   CHECK(valid_samples_unchanged(raw, filled.filled));
   CHECK(filled.report.filled_gaps() == 2);
-  const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{});
+  // The baseline as it is, unchecked: the plausibility check refuses some of its fills.
+  const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{}, {.plausibility = {.check = false}});
   const double pca_error = max_error(filled.filled, truth, 3, 200, 300);
   CHECK(pca_error < 0.25 * max_error(linear.filled, truth, 3, 200, 300));
   CHECK(pca_error < 15.0);
@@ -241,7 +242,8 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
   const auto automatic = fill::fill_gaps(raw, fill::affine{});
   CHECK(valid_samples_unchanged(raw, automatic.filled));
   CHECK(max_error(automatic.filled, truth, 4, 150, 350) < 0.5);
-  const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{});
+  // The baseline as it is, unchecked: the plausibility check refuses some of its fills.
+  const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{}, {.plausibility = {.check = false}});
   CHECK(max_error(automatic.filled, truth, 4, 150, 350) < 0.01 * max_error(linear.filled, truth, 4, 150, 350));
 
   // A nearby donor seen only next to the gap would leave too few training rows: passed over.
@@ -320,7 +322,11 @@ TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recor
   // One candidate only: the best alone.
   const auto best = fill::fill_gaps(raw, fill::automatic{.combine = 1});
   for (const auto& g : best.report.gaps)
-    if (g.marker == "D") CHECK(g.note == "rigid 1.00");
+    if (g.marker == "D") {
+      CHECK(g.note.rfind("rigid 1.00; expected error ", 0) == 0); // and the validation error it measured
+      REQUIRE(g.expected_error_mm.has_value());
+      CHECK(*g.expected_error_mm < 1e-2);
+    }
   // Nothing to learn from and nothing to interpolate: declined, NaN, reported.
   auto lonely = truth.select_markers({"A"});
   for (index_type r = 1; r < lonely.frames(); ++r) lonely.set_gap(r, 0);

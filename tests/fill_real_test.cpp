@@ -111,7 +111,10 @@ TEST_CASE_TEMPLATE("artificial gaps in complete real recordings", Real, float, d
       }
       std::map<std::string, double> error;
       for_each_method<Real>([&](const auto& method) {
-        const auto [filled, report] = fill_gaps(raw, method);
+        // The interpolants' own accuracy: unchecked (with every marker cut at once, a few
+        // linear fills of the jump leave their rigid neighbours' band and would be refused;
+        // plausibility_test.cpp tests that).
+        const auto [filled, report] = fill_gaps(raw, method, {.plausibility = {.check = false}});
         INFO(name, ", ", seconds, " s, method ", report.method);
         CHECK(valid_samples_unchanged(raw, filled));
         CHECK(report.left_gaps() == 0);

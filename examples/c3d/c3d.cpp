@@ -219,6 +219,26 @@ const parameter* find_in(const std::vector<parameter>& parameters, std::string_v
   return nullptr;
 }
 
+/// The role of every point: those named in POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS or
+/// REACTIONS are model outputs of that kind, the rest markers.
+std::vector<point_role> roles_of(const std::vector<parameter>& parameters, const std::vector<std::string>& labels) {
+  std::vector<point_role> roles(labels.size(), point_role::marker);
+  std::unordered_map<std::string, std::vector<std::size_t>> by_label;
+  for (std::size_t m = 0; m < labels.size(); ++m)
+    if (!labels[m].empty()) by_label[labels[m]].push_back(m);
+  for (const point_role role : all_point_roles) {
+    const auto list = c3d_list_parameter(role);
+    if (!list) continue;
+    for (const parameter& p : parameters) {
+      if (p.group != "POINT" || p.name != *list || p.type != parameter_type::character) continue;
+      for (const std::string& name : p.as_strings())
+        if (auto it = by_label.find(name); it != by_label.end())
+          for (const std::size_t m : it->second) roles[m] = role;
+    }
+  }
+  return roles;
+}
+
 /// LABELS, LABELS2, LABELS3, ... of a group, concatenated.
 std::vector<std::string> numbered_strings(const std::vector<parameter>& parameters, std::string_view group_name,
                                           std::string_view base) {
@@ -624,6 +644,11 @@ recording read(std::span<const std::byte> bytes, std::string_view name_for_messa
   rec.descriptions = numbered_strings(rec.parameters, "POINT", "DESCRIPTIONS");
   rec.descriptions.resize(points);
   std::vector<std::string> names = unique_names(rec.labels, &rec.warnings);
+  const std::vector<point_role> roles = roles_of(rec.parameters, rec.labels);
+  // Positions are converted to mm; model outputs (angles, forces, ...) keep their own unit.
+  std::vector<double> unit_scale(points, mm_per_unit);
+  for (std::size_t m = 0; m < points; ++m)
+    if (!is_position(roles[m])) unit_scale[m] = 1.0;
 
   // Data section.
   const auto markers = static_cast<Eigen::Index>(points);
@@ -671,9 +696,10 @@ recording read(std::span<const std::byte> bytes, std::string_view name_for_messa
         if (valid && x == 0 && y == 0 && z == 0) valid = false;
         if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) valid = false;
         if (valid) {
-          xyz(f, 3 * m) = double(x) * mm_per_unit;
-          xyz(f, 3 * m + 1) = double(y) * mm_per_unit;
-          xyz(f, 3 * m + 2) = double(z) * mm_per_unit;
+          const double k = unit_scale[static_cast<std::size_t>(m)];
+          xyz(f, 3 * m) = double(x) * k;
+          xyz(f, 3 * m + 1) = double(y) * k;
+          xyz(f, 3 * m + 2) = double(z) * k;
           rec.residuals(f, m) = residual;
           rec.camera_masks(f, m) = mask;
         } else {
@@ -700,6 +726,7 @@ recording read(std::span<const std::byte> bytes, std::string_view name_for_messa
   }
   rec.points = gapless::clip<double>(std::move(names), std::move(xyz),
                                      time_base{double(rate), static_cast<long>(range.first)});
+  rec.points.set_roles(roles);
   return rec;
 }
 
@@ -946,6 +973,22 @@ std::vector<std::byte> write(const recording& rec) {
     const bool present = !stored.empty() || markers == 0;
     stored.resize(labels.size()); // files may hold more labels than points; those stay
     if (!present || stored != labels) set.set_numbered_strings("POINT", "LABELS", labels);
+    // The model-output lists (POINT:ANGLES, ...) from the clip's roles, where they differ.
+    for (const point_role role : all_point_roles) {
+      const auto list = c3d_list_parameter(role);
+      if (!list) continue;
+      std::vector<std::string> named;
+      for (Eigen::Index m = 0; m < markers; ++m)
+        if (c.role(m) == role) named.push_back(labels[static_cast<std::size_t>(m)]);
+      const parameter* stored_list = set.find("POINT", *list);
+      if (named.empty() && !stored_list) continue;
+      std::vector<std::string> before = stored_list ? stored_list->as_strings() : std::vector<std::string>{};
+      std::vector<std::string> written = before; // names of this role among the points written
+      std::erase_if(written, [&](const std::string& n) {
+        return std::find(labels.begin(), labels.end(), n) == labels.end();
+      });
+      if (written != named) set.set(parameter::from_strings("POINT", std::string(*list), named));
+    }
   }
   {
     std::vector<std::string> descriptions = rec.descriptions, stored = numbered_strings(set.parameters, "POINT", "DESCRIPTIONS");
@@ -1013,9 +1056,10 @@ std::vector<std::byte> write(const recording& rec) {
       if (std::isnan(x) || std::isnan(y) || std::isnan(z)) {
         out.f32(o + 12, -1.0f);
       } else {
-        out.f32(o, static_cast<float>(x / mm_per_unit));
-        out.f32(o + 4, static_cast<float>(y / mm_per_unit));
-        out.f32(o + 8, static_cast<float>(z / mm_per_unit));
+        const double k = c.is_position(m) ? mm_per_unit : 1.0;
+        out.f32(o, static_cast<float>(x / k));
+        out.f32(o + 4, static_cast<float>(y / k));
+        out.f32(o + 8, static_cast<float>(z / k));
         const float residual = have_residuals ? rec.residuals(f, m) : 0.0f;
         const std::uint8_t mask = have_masks ? static_cast<std::uint8_t>(rec.camera_masks(f, m) & 0x7fu) : 0;
         // A sample that was a gap in the file but is valid now (filled) is "processed": word 0.
@@ -1046,6 +1090,13 @@ void write(const recording& rec, const std::filesystem::path& path) {
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!out)
     throw std::filesystem::filesystem_error("cannot write C3D file", path, std::make_error_code(std::errc::io_error));
+}
+
+std::string unit_of(const recording& rec, point_role role) {
+  if (is_position(role)) return "mm";
+  const auto name = c3d_unit_parameter(role);
+  const parameter* p = name ? rec.find_parameter("POINT", *name) : nullptr;
+  return p && p->type == parameter_type::character ? trim(p->as_string()) : std::string();
 }
 
 // --- analog scaling --------------------------------------------------------------------------

@@ -121,7 +121,10 @@ using camera_mask_matrix = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dy
 /// NaN, marker names unique (see `labels` for the names as stored). The other members keep
 /// what is needed to write the file back without loss.
 struct recording {
-  /// Marker trajectories in mm; rate from POINT:RATE, first frame from the header (or TRIAL).
+  /// Point trajectories; rate from POINT:RATE, first frame from the header (or TRIAL). Each
+  /// point's role comes from POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS and REACTIONS (the
+  /// points they name are model outputs, in their own unit, see `unit_of`; every other point
+  /// is a marker, in mm whatever the file's unit). The writer writes the roles back.
   /// A marker-frame is a gap when its residual word is negative, when x = y = z = 0 exactly,
   /// or when a coordinate is NaN or infinite.
   gapless::clip<double> points;
@@ -181,6 +184,11 @@ std::vector<std::byte> write(const recording& rec);
 /// Writes `rec` to `path` (overwriting it). Throws as `write(rec)`, and
 /// `std::filesystem::filesystem_error` when the file cannot be written.
 void write(const recording& rec, const std::filesystem::path& path);
+
+/// The unit of the points of `role` in `rec.points`: "mm" for markers and virtual markers
+/// (converted on reading), else the file's POINT:ANGLE_UNITS, FORCE_UNITS, MOMENT_UNITS,
+/// POWER_UNITS or SCALAR_UNITS ("" when the file does not say).
+std::string unit_of(const recording& rec, point_role role);
 
 /// The analog samples in physical units: (stored − ANALOG:OFFSET[c]) · ANALOG:SCALE[c] ·
 /// ANALOG:GEN_SCALE (missing parameters count as offset 0, scale 1).

@@ -76,6 +76,7 @@ json clean_config(const json& user) { return merged(default_clean_config(), user
 
 c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostream& log) {
   clip<double>& c = rec.points;
+  const clip<double> original = c; // the samples as measured, for the residual words
   const auto before = report_gaps(c);
   log << "input: " << c.markers() << " markers, " << c.frames() << " frames at " << c.rate() << " Hz; "
        << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
@@ -117,7 +118,8 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
       result = filter::remove_spikes(c);
     else
       throw usage_error("config: \"despike.method\" must be hampel or local-cubic, got \"" + method + "\"");
-    log << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
+    log << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples"
+        << left_alone_note(result.report.left_alone) << '\n';
     c = std::move(result.filtered);
   }
   if (const auto& l = config["lowpass"]; get<bool>(l, "enabled", "lowpass")) {
@@ -125,7 +127,8 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     const auto lowpass = filter::butterworth_lowpass<double>(get<int>(l, "order", "lowpass"), cutoff, c.rate());
     auto result = filter::filtfilt(c, lowpass, padding_of(get<std::string>(l, "padding", "lowpass")));
     log << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
-         << result.report.skipped.size() << " too short, left as they were\n";
+         << result.report.skipped.size() << " too short, left as they were" << left_alone_note(result.report.left_alone)
+         << '\n';
     c = std::move(result.filtered);
   }
   const auto& virtuals = config["virtual_markers"];
@@ -161,10 +164,13 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     }
     const double z0 = geometry::floor_height(c, floor);
     const double angle = heading ? geometry::heading_angle(c, *heading) : 0.0;
-    c = geometry::transformed(c, geometry::floor_and_heading(c, floor, heading));
+    const auto t = geometry::floor_and_heading(c, floor, heading);
+    c = geometry::transformed(c, t);
+    move_force_plates(rec, t.rotation, t.translation);
     log << "[floor/heading] floor was at z = " << std::fixed << std::setprecision(1) << z0 << " mm, heading "
-         << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y\n"
-         << std::defaultfloat << std::setprecision(6);
+         << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y"
+         << (rec.find_parameter("FORCE_PLATFORM", "CORNERS") ? "; force-plate corners moved with the markers" : "")
+         << std::defaultfloat << std::setprecision(6) << left_alone_note(model_outputs(c)) << '\n';
   }
   // The virtual markers get labels, descriptions, residuals (0: processed) and empty masks.
   const auto added = c.markers() - static_cast<index_type>(rec.labels.size());
@@ -180,6 +186,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
       }
   }
   rec.labels = c.marker_names();
+  mark_computed(rec, original);
   const auto after = report_gaps(c);
   log << "output: " << c.markers() << " markers; " << after.total_gaps() << " gaps, " << after.total_missing()
        << " missing marker-frames\n";

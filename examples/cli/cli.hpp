@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "c3d/c3d.hpp"
 #include <gapless/core.hpp>
@@ -42,6 +43,34 @@ void refuse_to_overwrite(const std::filesystem::path& in, const std::filesystem:
 c3d::recording recording_of(clip<double> points);
 /// Writes `rec` to `out`, refusing to overwrite `in` (the input is never overwritten).
 void save(const c3d::recording& rec, const std::filesystem::path& in, const std::filesystem::path& out);
+
+/// Sets the residual words of `rec` after a repair, as the C3D convention has them: samples
+/// equal to `original`'s (the points as read) keep their residual and camera mask; samples
+/// that are new or changed (filled, filtered, computed) get residual 0 and, where the cameras
+/// never saw them, mask 0; gaps are invalid (−1).
+void mark_computed(c3d::recording& rec, const clip<double>& original);
+/// Moves FORCE_PLATFORM:CORNERS (lab coordinates, in the file's unit) by x ↦ R x + t (t in
+/// mm), as the markers were moved, so that plates and markers still line up. ORIGIN is in the
+/// plate's own frame and does not change; the analog forces are in the plate's frame too.
+void move_force_plates(c3d::recording& rec, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation_mm);
+
+/// The names of the points of `c` that are model outputs (angles, forces, ...).
+inline std::vector<std::string> model_outputs(const clip<double>& c) {
+  std::vector<std::string> out;
+  for (index_type m = 0; m < c.markers(); ++m)
+    if (!c.is_position(m)) out.push_back(c.marker_name(m));
+  return out;
+}
+
+/// "; 70 model outputs left alone (angles, forces ...): LAnkleAngles, ..." or "".
+inline std::string left_alone_note(const std::vector<std::string>& names) {
+  if (names.empty()) return {};
+  std::string s = "; " + std::to_string(names.size()) + " model output" + (names.size() == 1 ? "" : "s") +
+                  " (angles, forces, moments, powers) left alone: ";
+  for (std::size_t i = 0; i < names.size() && i < 4; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > 4) s += ", ...";
+  return s;
+}
 
 /// The gap report as a fixed-width table (like Vicon Nexus's quality tab).
 void print_gap_table(std::ostream& os, const gap_report& report, bool only_markers_with_gaps = false);

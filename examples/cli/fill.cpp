@@ -19,9 +19,9 @@ namespace gapless::cli {
 void add_fill(CLI::App& app) {
   struct options {
     std::string in, out, method = "spline", edges = "leave", donors, markers;
-    index_type max_gap = std::numeric_limits<index_type>::max();
+    index_type max_gap = 200; // as gapless clean; see docs/howto/fill.md for Nexus's and QTM's
     index_type min_valid = 2;
-    bool list = false;
+    bool list = false, keep_implausible = false;
   };
   auto o = std::make_shared<options>();
   auto* sub = app.add_subcommand("fill", "Fill marker gaps: channel by channel with a 1-D interpolant, or from other markers");
@@ -35,7 +35,11 @@ void add_fill(CLI::App& app) {
   sub->add_option("--markers", o->markers, "Fill only these markers, comma-separated (default: all)");
   sub->add_flag("--list", o->list, "List every gap filled and what filled it");
   sub->add_option("--max-gap", o->max_gap, "Longest gap to fill, in frames (longer gaps stay and are reported)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--keep-implausible", o->keep_implausible,
+                "Keep fills that fail the plausibility check (speed, acceleration, reach, rigid neighbours) and flag them, "
+                "instead of leaving those gaps");
   sub->add_option("--edges", o->edges, "Gaps at the start or end: leave, hold or extrapolate")
       ->check(CLI::IsMember({"leave", "hold", "extrapolate"}))
       ->capture_default_str();
@@ -50,13 +54,16 @@ void add_fill(CLI::App& app) {
     const fill::fill_options options{.max_gap_frames = o->max_gap,
                                      .edges = edge_names.at(o->edges),
                                      .min_valid_samples = o->min_valid,
-                                     .markers = split_names(o->markers)};
+                                     .markers = split_names(o->markers),
+                                     .plausibility = {.keep_implausible = o->keep_implausible}};
     const auto before = report_gaps(rec.points);
     auto result = with_method(o->method, split_names(o->donors),
                               [&](const auto& method) { return fill_gaps(rec.points, method, options); });
     std::cout << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
     print_fill_report(std::cout, rec.points, result.report, o->list);
+    const clip<double> original = std::move(rec.points);
     rec.points = std::move(result.filled);
+    mark_computed(rec, original);
     const auto after = report_gaps(rec.points);
     std::cout << "after:  " << after.total_gaps() << " gaps, " << after.total_missing() << " missing marker-frames\n";
     save(rec, o->in, o->out);

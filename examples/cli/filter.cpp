@@ -89,6 +89,7 @@ void run_filter(const filter_options& o) {
     throw usage_error("nothing to do: give --despike, --hampel, --lowpass, --auto-cutoff or --smooth");
   auto rec = load(o.in);
   clip<double>& c = rec.points;
+  const clip<double> original = c; // the samples as measured, for the residual words
   const filter::clip_filter_options clip_options{.threads = o.threads};
   // Every stage sees either each valid run on its own or, with --bridge, the gaps of up to
   // 60 frames filled by a spline (and put back after).
@@ -124,6 +125,10 @@ void run_filter(const filter_options& o) {
     c = std::move(out);
   } else if (o.auto_cutoff) {
     for (index_type m = 0; m < c.markers(); ++m) {
+      if (!c.is_position(m)) {
+        lines[static_cast<std::size_t>(m)].cutoff = "(model output)";
+        continue;
+      }
       const auto [b, e] = longest_run(c, m);
       const auto lowpass_at = [&](std::span<const double> x, double fc) {
         return filter::filtfilt(filter::butterworth_lowpass<double>(o.order, fc, c.rate()), x, padding);
@@ -178,6 +183,9 @@ void run_filter(const filter_options& o) {
     std::cout << std::left << std::setw(static_cast<int>(width)) << c.marker_name(m) << std::right << std::setw(8)
               << l.spikes << std::setw(16) << l.cutoff << std::setw(14) << l.skipped << '\n';
   }
+  if (const auto outputs = model_outputs(c); !outputs.empty())
+    std::cout << left_alone_note(outputs).substr(2) << " (the filters work on markers)\n";
+  mark_computed(rec, original);
   save(rec, o.in, o.out);
   std::cout << "wrote " << o.out << '\n';
 }

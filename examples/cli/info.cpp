@@ -2,6 +2,7 @@
 // gapless info FILE.c3d [--json] — markers, frames, rate, units and the gap report.
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -15,15 +16,46 @@ namespace {
 nlohmann::json to_json(const std::string& file, const c3d::recording& rec, const gap_report& report) {
   const auto& c = rec.points;
   nlohmann::json markers = nlohmann::json::array();
-  for (const auto& m : report.markers)
+  index_type positions = 0;
+  nlohmann::json outputs = nlohmann::json::object();
+  for (const auto& m : report.markers) {
+    if (is_position(m.role)) {
+      ++positions;
+    } else {
+      auto& kind = outputs[std::string(to_string(m.role))];
+      if (kind.is_null()) kind = {{"count", 0}, {"unit", c3d::unit_of(rec, m.role)}};
+      kind["count"] = kind["count"].get<int>() + 1;
+    }
+    // The box the point's valid samples span (null when it has none).
+    const index_type k = c.marker_index(m.marker);
+    nlohmann::json low = nullptr, high = nullptr;
+    if (m.valid_frames > 0) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (index_type r = 0; r < c.frames(); ++r)
+        if (!c.is_gap(r, k)) lo = lo.cwiseMin(c.position(r, k)), hi = hi.cwiseMax(c.position(r, k));
+      low = {lo.x(), lo.y(), lo.z()};
+      high = {hi.x(), hi.y(), hi.z()};
+    }
+    // Valid samples the file marks as computed (residual 0: filled, filtered, made by a model).
+    index_type computed = 0;
+    if (rec.residuals.rows() == c.frames() && rec.residuals.cols() == c.markers())
+      for (index_type r = 0; r < c.frames(); ++r) computed += !c.is_gap(r, k) && rec.residuals(r, k) == 0.0f;
     markers.push_back({{"name", m.marker},
+                       {"computed_frames", computed},
+                       {"min", low},
+                       {"max", high},
+                       {"role", std::string(to_string(m.role))},
+                       {"unit", c3d::unit_of(rec, m.role)},
                        {"gaps", m.gaps},
                        {"interior_gaps", m.interior_gaps},
                        {"missing_frames", m.missing_frames},
                        {"longest_gap", m.longest_gap},
                        {"valid_frames", m.valid_frames}});
+  }
   return {{"file", file},
-          {"markers", c.markers()},
+          {"points", c.markers()},
+          {"markers", positions},
+          {"model_outputs", outputs},
           {"frames", c.frames()},
           {"first_frame", c.first_frame()},
           {"rate_hz", c.rate()},
@@ -57,8 +89,24 @@ void add_info(CLI::App& app) {
       std::cout << to_json(o->file, rec, report).dump(2) << '\n';
       return;
     }
+    const auto outputs = model_outputs(c);
     std::cout << "file:     " << o->file << '\n'
-              << "markers:  " << c.markers() << '\n'
+              << "markers:  " << c.markers() - static_cast<index_type>(outputs.size()) << '\n';
+    if (!outputs.empty()) {
+      std::cout << "model outputs: " << outputs.size() << " (";
+      bool first = true;
+      for (const point_role role : all_point_roles) {
+        index_type n = 0;
+        for (index_type m = 0; m < c.markers(); ++m) n += c.role(m) == role;
+        if (n == 0 || is_position(role)) continue;
+        const auto unit = c3d::unit_of(rec, role);
+        std::cout << (first ? "" : ", ") << n << ' ' << to_string(role) << (n == 1 ? "" : "s")
+                  << (unit.empty() ? "" : " in " + unit);
+        first = false;
+      }
+      std::cout << "; kept as they are by every command)\n";
+    }
+    std::cout
               << "frames:   " << c.frames() << " (first frame " << c.first_frame() << ")\n"
               << "rate:     " << c.rate() << " Hz (" << std::fixed << std::setprecision(2)
               << double(c.frames()) / c.rate() << " s)\n"

@@ -7,4 +7,5 @@
 #include "gapless/core/distance.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/core/gaps.hpp"
+#include "gapless/core/point_role.hpp"
 #include "gapless/core/units.hpp"

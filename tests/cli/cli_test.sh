@@ -11,10 +11,18 @@ check "info --json is JSON with the same totals" bash -c \
   "'$gapless' info --json '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"markers\"]==12 and d[\"frames\"]==600 and d[\"total_missing_frames\"]==1128, d'"
 
 for method in linear pchip spline natural-spline akima makima catmull-rom quintic; do
-  check "fill --method $method fills every interior gap" bash -c \
-    "'$gapless' fill --method $method '$work/raw.c3d' '$work/$method.c3d' >/dev/null &&
+  check "fill --method $method --keep-implausible fills every interior gap" bash -c \
+    "'$gapless' fill --method $method --keep-implausible '$work/raw.c3d' '$work/$method.c3d' >/dev/null &&
      '$gapless' info --json '$work/$method.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert sum(m[\"interior_gaps\"] for m in d[\"gap_report\"])==0, d'"
+  check "fill --method $method fills or reports every interior gap, each refusal with its numbers" bash -c \
+    "'$gapless' fill --method $method '$work/raw.c3d' '$work/$method-checked.c3d' > '$work/$method.txt' &&
+     ! grep 'interior' '$work/$method.txt' | grep '^  left' | grep -v 'implausible fill, left as a gap: would ' | grep -v 'longer than the maximum gap' &&
+     n=\$(grep -c 'implausible fill' '$work/$method.txt'); left=\$('$gapless' info --json '$work/$method-checked.c3d' | python3 -c 'import json,sys; print(sum(m[\"interior_gaps\"] for m in json.load(sys.stdin)[\"gap_report\"]))') &&
+     [ \"\$n\" -eq \"\$left\" ]"
 done
+check "fill --keep-implausible flags what it kept" bash -c \
+  "'$gapless' fill --method quintic --keep-implausible '$work/raw.c3d' '$work/kept.c3d' | grep -q 'implausible fills kept on request (flagged)' &&
+   '$gapless' fill --method quintic --keep-implausible '$work/raw.c3d' '$work/kept.c3d' | grep -q 'IMPLAUSIBLE, kept: would '"
 for method in pattern rigid pca affine auto; do
   check "fill --method $method fills interior gaps and changes no valid sample" bash -c \
     "'$gapless' fill --method $method --list '$work/raw.c3d' '$work/$method.c3d' | grep -q '^  filled ' &&
@@ -51,14 +59,15 @@ fails_with "clean never overwrites its input" 'overwrite' \
 check "fill --max-gap leaves long gaps and lists them" bash -c \
   "'$gapless' fill --method pchip --max-gap 60 '$work/raw.c3d' '$work/limited.c3d' | grep -q 'longer than the maximum gap'"
 check "fill --edges hold leaves no gap at all" bash -c \
-  "'$gapless' fill --edges hold '$work/raw.c3d' '$work/held.c3d' >/dev/null && '$gapless' info '$work/held.c3d' | grep -q 'total: 0 gaps'"
+  "'$gapless' fill --edges hold --keep-implausible '$work/raw.c3d' '$work/held.c3d' >/dev/null && '$gapless' info '$work/held.c3d' | grep -q 'total: 0 gaps'"
 check "convert keeps the gap report" bash -c \
   "'$gapless' convert '$work/raw.c3d' '$work/converted.c3d' >/dev/null &&
    diff <('$gapless' info --json '$work/raw.c3d' | grep -v '\"file\"') <('$gapless' info --json '$work/converted.c3d' | grep -v '\"file\"')"
 
 check "filter --lowpass keeps exactly the input's gaps" bash -c \
   "'$gapless' filter --lowpass 6 '$work/raw.c3d' '$work/lowpassed.c3d' >/dev/null &&
-   diff <('$gapless' info --json '$work/raw.c3d' | grep -v '\"file\"') <('$gapless' info --json '$work/lowpassed.c3d' | grep -v '\"file\"')"
+   diff <('$gapless' info --json '$work/raw.c3d' | grep -v -e '\"file\"' -e '^        -\\?[0-9]' -e '\"m[ai][xn]\"') \
+        <('$gapless' info --json '$work/lowpassed.c3d' | grep -v -e '\"file\"' -e '^        -\\?[0-9]' -e '\"m[ai][xn]\"')"
 check "filter --despike --hampel --lowpass --threads 2 reports per marker" bash -c \
   "'$gapless' filter --despike --hampel 5,3 --lowpass 8 --threads 2 '$work/raw.c3d' '$work/cleaned.c3d' | grep -q '^RIDX3 '"
 check "filter --auto-cutoff prints the cutoff it chose" bash -c \

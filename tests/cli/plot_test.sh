@@ -146,8 +146,8 @@ cp "$work/raw.c3d" "$work/raw.copy"
 "$gapless" info --json "$work/raw.c3d" >"$work/raw.json"
 all=$(python3 -c 'import json,sys; print(",".join(m["name"] for m in json.load(open(sys.argv[1]))["gap_report"]))' "$work/raw.json")
 # Linear fill leaves the leading and trailing gaps; its report lists every gap's frames.
-"$gapless" fill --method linear --list "$work/raw.c3d" "$work/filled.c3d" >"$work/fill.txt"
-"$gapless" fill --edges hold "$work/raw.c3d" "$work/held.c3d" >/dev/null
+"$gapless" fill --method linear --keep-implausible --list "$work/raw.c3d" "$work/filled.c3d" >"$work/fill.txt"
+"$gapless" fill --edges hold --keep-implausible "$work/raw.c3d" "$work/held.c3d" >/dev/null
 "$gapless" info --json "$work/filled.c3d" >"$work/filled.json"
 
 # Trajectories.

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gapless/core/error.hpp"
+#include "gapless/core/point_role.hpp"
 
 namespace gapless {
 
@@ -46,6 +47,11 @@ struct time_base {
 /// A marker-frame is a *gap* when any of its coordinates is NaN (writers store all three as
 /// NaN). Gaps are the only meaning of NaN. Marker names are unique.
 ///
+/// Every point has a `point_role` (marker unless set otherwise): files store model outputs
+/// (joint angles, forces, moments, powers) as points too. Their samples sit in the same matrix
+/// in their own unit; `is_position(m)` tells a marker in mm from them, and the stages of
+/// gapless work on positions only unless told otherwise.
+///
 /// Regular value type: copies are deep, `const` use is thread-safe.
 template <std::floating_point Real>
 class clip {
@@ -62,6 +68,7 @@ public:
     detail::expects(frames >= 0, [&] { return "clip: frame count " + std::to_string(frames) + " is negative"; });
     check_time_base(time_);
     index_names();
+    roles_.assign(names_.size(), point_role::marker);
     data_.setConstant(frames, 3 * static_cast<index_type>(names_.size()), std::numeric_limits<Real>::quiet_NaN());
   }
 
@@ -70,6 +77,7 @@ public:
       : names_(std::move(marker_names)), data_(std::move(data)), time_(time) {
     check_time_base(time_);
     index_names();
+    roles_.assign(names_.size(), point_role::marker);
     detail::expects(data_.cols() == 3 * static_cast<index_type>(names_.size()), [&] {
       return "clip: data has " + std::to_string(data_.cols()) + " columns but " + std::to_string(names_.size()) +
              " markers need " + std::to_string(3 * names_.size());
@@ -115,6 +123,40 @@ public:
     lookup_.erase(names_[static_cast<std::size_t>(m)]);
     names_[static_cast<std::size_t>(m)] = std::move(name);
     lookup_.emplace(names_[static_cast<std::size_t>(m)], m);
+  }
+
+  // --- point roles ---------------------------------------------------------------------------
+  /// The role of point `m` (marker unless set).
+  point_role role(index_type m) const {
+    check_marker(m);
+    return roles_[static_cast<std::size_t>(m)];
+  }
+  const std::vector<point_role>& roles() const noexcept { return roles_; }
+  void set_role(index_type m, point_role r) {
+    check_marker(m);
+    roles_[static_cast<std::size_t>(m)] = r;
+  }
+  /// Sets every role at once; `roles` has one entry per point.
+  void set_roles(std::vector<point_role> roles) {
+    detail::expects(roles.size() == names_.size(), [&] {
+      return "clip: " + std::to_string(roles.size()) + " roles given for " + std::to_string(names_.size()) + " points";
+    });
+    roles_ = std::move(roles);
+  }
+  /// True when point `m` is a position in mm (a marker or a virtual marker).
+  bool is_position(index_type m) const { return gapless::is_position(role(m)); }
+  /// True when every point is a position (no model outputs).
+  bool all_positions() const noexcept {
+    for (point_role r : roles_)
+      if (!gapless::is_position(r)) return false;
+    return true;
+  }
+  /// The indices of the positions (markers and virtual markers), in order.
+  std::vector<index_type> position_indices() const {
+    std::vector<index_type> out;
+    for (std::size_t m = 0; m < roles_.size(); ++m)
+      if (gapless::is_position(roles_[m])) out.push_back(static_cast<index_type>(m));
+    return out;
   }
 
   // --- views (no copies) --------------------------------------------------------------------
@@ -168,15 +210,30 @@ public:
   /// Rows [begin, end) as a clip of their own; its first frame number follows.
   clip sub_clip(index_type begin, index_type end) const {
     check_range(begin, end);
-    return clip(names_, matrix(data_.middleRows(begin, end - begin)),
-                time_base{time_.rate_hz, time_.first_frame + static_cast<long>(begin)});
+    clip out(names_, matrix(data_.middleRows(begin, end - begin)),
+             time_base{time_.rate_hz, time_.first_frame + static_cast<long>(begin)});
+    out.roles_ = roles_;
+    return out;
   }
-  /// The named markers, in the order given.
+  /// The named markers, in the order given, with their roles.
   clip select_markers(std::span<const std::string> wanted) const {
     matrix out(frames(), 3 * static_cast<index_type>(wanted.size()));
-    for (std::size_t i = 0; i < wanted.size(); ++i)
-      out.middleCols(3 * static_cast<index_type>(i), 3) = data_.middleCols(3 * marker_index(wanted[i]), 3);
-    return clip(std::vector<std::string>(wanted.begin(), wanted.end()), std::move(out), time_);
+    std::vector<point_role> roles(wanted.size());
+    for (std::size_t i = 0; i < wanted.size(); ++i) {
+      const index_type m = marker_index(wanted[i]);
+      out.middleCols(3 * static_cast<index_type>(i), 3) = data_.middleCols(3 * m, 3);
+      roles[i] = roles_[static_cast<std::size_t>(m)];
+    }
+    clip c(std::vector<std::string>(wanted.begin(), wanted.end()), std::move(out), time_);
+    c.roles_ = std::move(roles);
+    return c;
+  }
+  /// The points with indices `wanted`, in the order given, with their roles.
+  clip select_points(std::span<const index_type> wanted) const {
+    std::vector<std::string> names;
+    names.reserve(wanted.size());
+    for (index_type m : wanted) names.push_back(marker_name(m));
+    return select_markers(std::span<const std::string>(names));
   }
   clip select_markers(std::initializer_list<std::string> wanted) const {
     return select_markers(std::span<const std::string>(wanted.begin(), wanted.size()));
@@ -202,7 +259,7 @@ public:
   }
 
   friend bool operator==(const clip& a, const clip& b) {
-    if (a.names_ != b.names_ || !(a.time_ == b.time_) || a.data_.rows() != b.data_.rows() ||
+    if (a.names_ != b.names_ || a.roles_ != b.roles_ || !(a.time_ == b.time_) || a.data_.rows() != b.data_.rows() ||
         a.data_.cols() != b.data_.cols())
       return false;
     // NaN gaps compare equal to NaN gaps: equality is "same samples, same gaps".
@@ -247,6 +304,7 @@ private:
   }
 
   std::vector<std::string> names_;
+  std::vector<point_role> roles_;
   std::unordered_map<std::string, index_type> lookup_;
   matrix data_;
   time_base time_;

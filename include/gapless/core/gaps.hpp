@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/point_role.hpp"
 
 namespace gapless {
 
@@ -110,6 +111,7 @@ std::vector<gap> find_gaps(const clip<Real>& c, index_type m) {
 /// One row of the gap report.
 struct marker_gap_summary {
   std::string marker;
+  point_role role = point_role::marker; ///< markers and model outputs are listed apart by tools
   index_type gaps = 0;           ///< number of gaps of any kind
   index_type interior_gaps = 0;  ///< gaps with valid samples on both sides
   index_type missing_frames = 0; ///< frames in all gaps
@@ -148,6 +150,7 @@ gap_report report_gaps(const clip<Real>& c) {
   for (index_type m = 0; m < c.markers(); ++m) {
     marker_gap_summary s;
     s.marker = c.marker_name(m);
+    s.role = c.role(m);
     for (const gap& g : find_gaps(c, m)) {
       ++s.gaps;
       if (g.kind == gap_kind::interior) ++s.interior_gaps;

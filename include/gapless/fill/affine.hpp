@@ -155,9 +155,11 @@ auto affine_predictor(const clip<Real>& raw, const affine& method) {
 /// Throws `gapless::invalid_argument` for an unknown donor name or bad options.
 template <std::floating_point Real>
 fill_result<Real> fill_gaps(const clip<Real>& raw, const affine& method, const fill_options& options = {}) {
-  return detail::fill_across_markers(
-      raw, method.donors.empty() ? std::string("affine (automatic donors)") : std::string("affine (given donors)"), options, 1,
-      detail::affine_predictor(raw, method));
+  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
+    return detail::fill_across_markers(
+        points, method.donors.empty() ? std::string("affine (automatic donors)") : std::string("affine (given donors)"), o, 1,
+        detail::affine_predictor(points, method));
+  });
 }
 
 } // namespace gapless::fill

@@ -122,17 +122,10 @@ void for_each_candidate(Tuple& predictors, std::size_t first, Fn&& fn) {
 
 } // namespace detail
 
-/// Fills every gap of `raw` with the automatic method (see `automatic`). For a gap of marker
-/// m, the candidates work on the rows around it and m's `neighbours` nearest markers:
-/// `validation_gaps` artificial gaps of its length are cut where m is valid (cutting as well
-/// every marker that is missing during the real gap, so each candidate faces the same missing
-/// donors), each candidate rebuilds them, and the candidates are ranked by their mean squared
-/// 3-D error there; the gap gets the mean of the `combine` best candidates' fills weighted by
-/// 1 / that error. With no room for an artificial gap, the first of affine, rigid body, PCA,
-/// pattern and spline that fills the gap is used. The report's note names the candidates used and
-/// their weights.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, const fill_options& options = {}) {
+namespace detail {
+
+template <class Real>
+fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic& method, const fill_options& options) {
   gapless::detail::expects(method.validation_gaps >= 0 && method.combine >= 1 && method.neighbours >= 1, [&] {
     return "auto fill: validation_gaps = " + std::to_string(method.validation_gaps) + ", combine = " +
            std::to_string(method.combine) + ", neighbours = " + std::to_string(method.neighbours) +
@@ -178,7 +171,7 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
           if (!std::isfinite(score[k])) return;
           const auto span = detail::prediction_rows(w, trial.frames());
           const auto p = predict(0, w, span);
-          if (!p) {
+          if (!p || static_cast<index_type>(p->positions.size()) != span.size()) {
             score[k] = std::numeric_limits<double>::infinity();
             return;
           }
@@ -227,7 +220,7 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
           if (order.size() >= wanted) break;
           const auto try_real = [&](std::size_t j, auto& predict) {
             if (j != k) return;
-            if (const auto p = predict(0, real, real_rows)) {
+            if (const auto p = predict(0, real, real_rows); p && static_cast<index_type>(p->positions.size()) == real_rows.size()) {
               fill[k] = detail::blended(original, 0, real, real_rows, p->positions);
               order.push_back(k);
             }
@@ -250,6 +243,13 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
           weight[i] /= total;
           note << (i ? " + " : "") << detail::auto_candidate_names[order[i]] << ' ' << std::fixed << weight[i];
         }
+        if (windows.empty()) {
+          note << "; no evidence of its error (no room for a trial gap)";
+        } else {
+          p.expected_error_mm = std::sqrt(score[order.front()] / double(windows.size()));
+          note << "; expected error " << std::fixed << *p.expected_error_mm << " mm (on " << windows.size()
+               << " trial gaps)";
+        }
         p.note = note.str();
         // Boundary rows are the data; the gap's rows the weighted mean (already blended, so
         // the driver's own blending leaves them as they are).
@@ -265,6 +265,25 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, cons
         }
         return p;
       });
+}
+
+
+} // namespace detail
+
+/// Fills every gap of `raw` with the automatic method (see `automatic`). For a gap of marker
+/// m, the candidates work on the rows around it and m's `neighbours` nearest markers:
+/// `validation_gaps` artificial gaps of its length are cut where m is valid (cutting as well
+/// every marker that is missing during the real gap, so each candidate faces the same missing
+/// donors), each candidate rebuilds them, and the candidates are ranked by their mean squared
+/// 3-D error there; the gap gets the mean of the `combine` best candidates' fills weighted by
+/// 1 / that error. With no room for an artificial gap, the first of affine, rigid body, PCA,
+/// pattern and spline that fills the gap is used. The report's note names the candidates used and
+/// their weights.
+template <std::floating_point Real>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, const fill_options& options = {}) {
+  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
+    return detail::fill_automatic(points, method, o);
+  });
 }
 
 } // namespace gapless::fill

@@ -17,6 +17,7 @@
 #include "gapless/core/clip.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/core/gaps.hpp"
+#include "gapless/fill/plausibility.hpp"
 #include "gapless/fill/report.hpp"
 #include "gapless/interp/concepts.hpp"
 
@@ -27,7 +28,7 @@ namespace gapless::fill {
 enum class edge_policy {
   leave,      ///< keep it NaN and report it (the default: nothing is invented)
   hold,       ///< repeat the nearest valid position
-  extrapolate ///< extend the interpolant's end piece
+  extrapolate ///< continue with the interpolant's end velocity, damped (see `fill_options`)
 };
 
 /// Options of `fill_gaps`, shared by every filling method.
@@ -36,12 +37,24 @@ struct fill_options {
   index_type max_gap_frames = std::numeric_limits<index_type>::max();
   /// Leading and trailing gaps (which `max_gap_frames` limits too).
   edge_policy edges = edge_policy::leave;
+  /// Under `edge_policy::extrapolate`, a channel-wise fill leaves its last knot with the
+  /// interpolant's velocity v there, damped with this time constant τ (frames): x(t) = x_n +
+  /// v τ (1 − e^{−(t − t_n)/τ}), so it never goes farther than v τ from the last sample (a
+  /// polynomial end piece extended over a long edge gap reaches metres). Edge gaps longer
+  /// than `max_extrapolation_frames` stay NaN (`edge_too_long`).
+  index_type extrapolation_damping_frames = 20;
+  index_type max_extrapolation_frames = 50;
   /// A marker with fewer valid frames than this (or than the method's minimum) is left as it
   /// is and reported.
   index_type min_valid_samples = 2;
-  /// Fill only the markers named here (empty: every marker); the others are copied as they
-  /// are and their gaps not reported.
+  /// Fill only the points named here (empty: every marker and virtual marker; model outputs
+  /// such as angles are filled only when named); the others are copied as they are and their
+  /// gaps not reported.
   std::vector<std::string> markers{};
+  /// The check every fill must pass (speed, acceleration, reach at the edges, rigid
+  /// neighbours; see plausibility.hpp). A fill that fails is left as a gap, reported
+  /// `implausible` with the numbers.
+  plausibility_options plausibility{};
 };
 
 /// The channel-wise method: interpolant `F` (e.g. `interp::pchip<double>`) built over each
@@ -69,6 +82,11 @@ inline fill_options checked(const fill_options& o) {
   gapless::detail::expects(o.min_valid_samples >= 0, [&] {
     return "fill_options: min_valid_samples = " + std::to_string(o.min_valid_samples) + " is negative";
   });
+  gapless::detail::expects(o.extrapolation_damping_frames >= 1 && o.max_extrapolation_frames >= 0, [&] {
+    return "fill_options: extrapolation_damping_frames = " + std::to_string(o.extrapolation_damping_frames) +
+           " and max_extrapolation_frames = " + std::to_string(o.max_extrapolation_frames) +
+           "; expected at least 1 and at least 0";
+  });
   return o;
 }
 
@@ -89,8 +107,43 @@ std::vector<bool> selected_markers(const clip<Real>& c, const fill_options& o) {
 /// Decides, for one gap of a marker that has enough valid frames, whether a method fills it.
 inline gap_outcome planned_outcome(const gap& g, const fill_options& o) {
   if (g.size() > o.max_gap_frames) return gap_outcome::too_long;
+  if (g.kind != gap_kind::interior && o.edges == edge_policy::extrapolate && g.size() > o.max_extrapolation_frames)
+    return gap_outcome::edge_too_long;
   if (g.kind != gap_kind::interior && o.edges == edge_policy::leave) return gap_outcome::edge_left;
   return gap_outcome::filled;
+}
+
+/// The frame of every public `fill_gaps`: runs `fill(points, options)` on the positions of
+/// `raw` (markers and virtual markers, plus any model output named in `options.markers`), puts
+/// the result back into a copy of `raw` and checks its plausibility there. Model outputs with
+/// gaps that were not named are listed in the report's `left_alone`.
+template <class Real, class Fill>
+fill_result<Real> fill_positions(const clip<Real>& raw, const fill_options& options, Fill&& fill) {
+  const fill_options o = checked(options);
+  if (raw.all_positions()) {
+    fill_result<Real> result = fill(raw, o);
+    check_plausibility(raw, result, o.plausibility);
+    return result;
+  }
+  std::vector<index_type> kept;
+  std::vector<std::string> left_alone;
+  for (index_type m = 0; m < raw.markers(); ++m) {
+    const bool named = std::find(o.markers.begin(), o.markers.end(), raw.marker_name(m)) != o.markers.end();
+    if (raw.is_position(m) || named)
+      kept.push_back(m);
+    else if (!find_gaps(raw, m).empty())
+      left_alone.push_back(raw.marker_name(m));
+  }
+  const clip<Real> points = raw.select_points(kept);
+  fill_result<Real> inner = fill(points, o);
+  check_plausibility(points, inner, o.plausibility);
+  fill_result<Real> result{raw, std::move(inner.report)};
+  for (std::size_t i = 0; i < kept.size(); ++i)
+    result.filled.marker(kept[i]) = inner.filled.marker(static_cast<index_type>(i));
+  for (auto& g : result.report.gaps)
+    if (g.marker_index >= 0) g.marker_index = kept[static_cast<std::size_t>(g.marker_index)];
+  result.report.left_alone = std::move(left_alone);
+  return result;
 }
 
 } // namespace detail
@@ -199,15 +252,27 @@ void for_each_interpolation(const std::vector<gap>& gaps, const std::vector<gap_
   }
 }
 
-/// Builds `F` over (t, channel[t]) and puts its values at `points` into `values`.
+/// Builds `F` over (t, channel[t]) and puts its values at `points` into `values`. Points
+/// outside [t.front(), t.back()] get the damped extrapolation of `fill_options` with time
+/// constant `damping` (rows).
 template <class F, class Real>
 void evaluate_channel(std::span<const Real> channel, const std::vector<Real>& t, const std::vector<Real>& points,
-                      const typename F::options& options, std::vector<Real>& values) {
+                      const typename F::options& options, std::vector<Real>& values, index_type damping) {
   std::vector<Real> x(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) x[i] = channel[static_cast<std::size_t>(t[i])];
   const F f(t, std::move(x), options);
   values.resize(points.size());
   f.evaluate(points, values, interp::derivative::value);
+  if (points.empty() || (points.front() >= t.front() && points.back() <= t.back())) return;
+  const double tau = double(damping);
+  const auto damped = [&](Real end, Real offset) { // offset: signed rows from the end knot
+    const double reach = tau * (1 - std::exp(-std::fabs(double(offset)) / tau));
+    return Real(double(f(end)) + double(f.prime(end)) * (offset < 0 ? -reach : reach));
+  };
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (points[i] > t.back()) values[i] = damped(t.back(), points[i] - t.back());
+    if (points[i] < t.front()) values[i] = damped(t.front(), points[i] - t.front());
+  }
 }
 
 /// Builds `F` over (t, channel[t]) and writes its values at `points` into the NaN entries
@@ -215,8 +280,8 @@ void evaluate_channel(std::span<const Real> channel, const std::vector<Real>& t,
 template <class F, class Real>
 void interpolate_channel(std::span<const Real> channel, std::span<Real> target, const std::vector<Real>& t,
                          const std::vector<Real>& points, const typename F::options& options,
-                         std::vector<Real>& values) {
-  evaluate_channel<F>(channel, t, points, options, values);
+                         std::vector<Real>& values, index_type damping) {
+  evaluate_channel<F>(channel, t, points, options, values, damping);
   for (std::size_t i = 0; i < points.size(); ++i) put_if_missing(target[static_cast<std::size_t>(points[i])], values[i]);
 }
 
@@ -236,20 +301,10 @@ void hold_edges(const std::vector<gap>& gaps, const std::vector<gap_outcome>& pl
 
 } // namespace detail
 
-/// Fills the gaps of `raw` channel by channel with the interpolant `F`.
-///
-/// For each marker, the knots are the rows where all three coordinates are valid; each
-/// coordinate gets its own `F` over those knots (over the `F::support_radius` knots on each
-/// side of a gap, when `F` declares one), evaluated at the rows of every gap that is filled
-/// (interior gaps up to `max_gap_frames`; edge gaps per `edges`). Every valid sample
-/// comes out bit-identical; gaps that are not filled stay NaN and are reported with the reason.
-/// Complexity: O(frames) per marker plus the cost of building `F` over its valid frames.
-template <std::floating_point Real, interp::buildable_interpolant F>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const channelwise<F>& method, const fill_options& options = {}) {
-  static_assert(std::same_as<typename F::value_type, Real>,
-                "channelwise<F>: F's scalar must be the clip's scalar, e.g. "
-                "channelwise<interp::pchip<float>> for a clip<float>");
-  const fill_options o = detail::checked(options);
+namespace detail {
+
+template <class Real, class F>
+fill_result<Real> fill_channelwise(const clip<Real>& raw, const channelwise<F>& method, const fill_options& o) {
   fill_result<Real> result{raw, fill_report{F::name, {}}};
   clip<Real>& out = result.filled;
 
@@ -266,12 +321,33 @@ fill_result<Real> fill_gaps(const clip<Real>& raw, const channelwise<F>& method,
     detail::for_each_interpolation<F, Real>(gaps, plan, o, raw.frames(), [&](const auto& knots, const auto& rows) {
       for (int a = 0; a < 3; ++a)
         detail::interpolate_channel<F>(raw.channel_span(m, static_cast<axis>(a)),
-                                       out.channel_span(m, static_cast<axis>(a)), knots, rows, method.options, values);
+                                       out.channel_span(m, static_cast<axis>(a)), knots, rows, method.options, values,
+                                       o.extrapolation_damping_frames);
     });
     for (std::size_t k = 0; k < gaps.size(); ++k)
       result.report.gaps.push_back({raw.marker_name(m), m, gaps[k], plan[k]});
   }
   return result;
+}
+
+} // namespace detail
+
+/// Fills the gaps of `raw` channel by channel with the interpolant `F`.
+///
+/// For each marker, the knots are the rows where all three coordinates are valid; each
+/// coordinate gets its own `F` over those knots (over the `F::support_radius` knots on each
+/// side of a gap, when `F` declares one), evaluated at the rows of every gap that is filled
+/// (interior gaps up to `max_gap_frames`; edge gaps per `edges`). Every valid sample
+/// comes out bit-identical; gaps that are not filled stay NaN and are reported with the reason.
+/// Complexity: O(frames) per marker plus the cost of building `F` over its valid frames.
+template <std::floating_point Real, interp::buildable_interpolant F>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const channelwise<F>& method, const fill_options& options = {}) {
+  static_assert(std::same_as<typename F::value_type, Real>,
+                "channelwise<F>: F's scalar must be the clip's scalar, e.g. "
+                "channelwise<interp::pchip<float>> for a clip<float>");
+  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
+    return detail::fill_channelwise(points, method, o);
+  });
 }
 
 /// Fills the NaN runs of one channel in place, with the same rules as `fill_gaps` (the
@@ -291,7 +367,8 @@ fill_report fill_channel(std::span<Real> channel, const channelwise<F>& method, 
   });
   std::vector<Real> values;
   detail::for_each_interpolation<F, Real>(gaps, plan, o, frames, [&](const auto& knots, const auto& rows) {
-    detail::interpolate_channel<F>(std::span<const Real>(channel), channel, knots, rows, method.options, values);
+    detail::interpolate_channel<F>(std::span<const Real>(channel), channel, knots, rows, method.options, values,
+                                   o.extrapolation_damping_frames);
   });
   report.gaps.reserve(gaps.size());
   for (std::size_t k = 0; k < gaps.size(); ++k) report.gaps.push_back({std::string(), -1, gaps[k], plan[k]});

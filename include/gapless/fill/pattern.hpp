@@ -89,9 +89,11 @@ auto pattern_predictor(const clip<Real>& raw, const pattern& method) {
 /// Throws `gapless::invalid_argument` when the explicit donor is not a marker of `raw`.
 template <std::floating_point Real>
 fill_result<Real> fill_gaps(const clip<Real>& raw, const pattern& method, const fill_options& options = {}) {
-  return detail::fill_across_markers(
-      raw, method.donor.empty() ? std::string("pattern (automatic donor)") : "pattern (donor " + method.donor + ")", options, 1,
-      detail::pattern_predictor(raw, method));
+  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
+    return detail::fill_across_markers(
+        points, method.donor.empty() ? std::string("pattern (automatic donor)") : "pattern (donor " + method.donor + ")", o, 1,
+        detail::pattern_predictor(points, method));
+  });
 }
 
 } // namespace gapless::fill

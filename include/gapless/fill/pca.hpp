@@ -115,7 +115,7 @@ pca_frame make_pca_frame(const clip<Real>& raw, const std::vector<bool>& to_fill
 /// components cannot be formed (fewer than two other markers usable, or too few complete
 /// frames).
 inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_type i, const std::vector<index_type>& rows,
-                                                      const pca& o) {
+                                                      const pca& o, std::string* why = nullptr) {
   const index_type n = f.centred.rows(), markers = f.centred.cols() / 3;
   const auto& miss_i = f.missing[std::size_t(i)];
   // The mean distance from i to the others decides which gapped markers are too far.
@@ -141,7 +141,12 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
     std::sort(kept.begin() + 1, kept.end(), [&](index_type a, index_type b) { return f.distance(i, a) < f.distance(i, b); });
     kept.resize(static_cast<std::size_t>(o.neighbours + 1));
   }
-  if (kept.size() < 3) return std::nullopt; // fewer than two other markers to learn from
+  if (kept.size() < 3) { // fewer than two other markers to learn from
+    if (why)
+      *why = "fewer than two other markers are usable (seen with it, and not missing while it is), " +
+             std::to_string(kept.size() - 1) + " found";
+    return std::nullopt;
+  }
   const auto cols = static_cast<index_type>(3 * kept.size());
   std::vector<index_type> complete;
   for (index_type r = 0; r < n; ++r) {
@@ -149,7 +154,13 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
     for (const index_type j : kept) ok = ok && !f.missing[std::size_t(j)][std::size_t(r)];
     if (ok) complete.push_back(r);
   }
-  if (static_cast<index_type>(complete.size()) < std::max<index_type>(o.min_complete_frames, 2)) return std::nullopt;
+  if (static_cast<index_type>(complete.size()) < std::max<index_type>(o.min_complete_frames, 2)) {
+    if (why)
+      *why = std::to_string(complete.size()) + " frames have it and its " + std::to_string(kept.size() - 1) +
+             " nearest markers all seen; " + std::to_string(std::max<index_type>(o.min_complete_frames, 2)) +
+             " are needed to learn the components";
+    return std::nullopt;
+  }
 
   Eigen::VectorXd weight(cols);
   for (std::size_t k = 0; k < kept.size(); ++k) {
@@ -235,6 +246,7 @@ auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<b
     std::vector<bool> to_fill;
     index_type marker = -1;
     std::optional<Eigen::MatrixXd> rebuilt;
+    std::string why;
     std::map<index_type, index_type> row_of;
   };
   auto cache = std::make_shared<state>();
@@ -251,9 +263,9 @@ auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<b
           if (st.row_of.emplace(r, static_cast<index_type>(wanted.size())).second) wanted.push_back(r);
       }
       if (!st.frame) st.frame = make_pca_frame(raw, st.to_fill);
-      st.rebuilt = pca_reconstruct(*st.frame, m, wanted, method);
+      st.rebuilt = pca_reconstruct(*st.frame, m, wanted, method, &st.why);
     }
-    if (!st.rebuilt) return std::nullopt;
+    if (!st.rebuilt) return prediction<Real>{{}, st.why}; // declined, saying why
     prediction<Real> p;
     for (index_type r = rows.lo; r <= rows.hi; ++r)
       p.positions.push_back(st.rebuilt->row(st.row_of.at(r)).transpose().template cast<Real>());
@@ -275,8 +287,10 @@ auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<b
 /// boundary.
 template <std::floating_point Real>
 fill_result<Real> fill_gaps(const clip<Real>& raw, const pca& method, const fill_options& options = {}) {
-  return detail::fill_across_markers(raw, "pca", options, 1,
-                                     detail::pca_predictor(raw, method, detail::selected_markers(raw, options)));
+  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
+    return detail::fill_across_markers(points, "pca", o, 1,
+                                       detail::pca_predictor(points, method, detail::selected_markers(points, o)));
+  });
 }
 
 } // namespace gapless::fill

@@ -78,7 +78,8 @@ inline double median_of(std::vector<double> v) {
 /// before) is a swap event; the labels are exchanged from each odd event to the next even one
 /// (or to the end of the pair's shared valid run). Swaps are found one pair at a time on the
 /// data as corrected so far, strongest events first. Jumps: rows where a label sits on another
-/// marker (a duplicate) and its own trajectory breaks there are made gaps.
+/// marker (a duplicate) and its own trajectory breaks there are made gaps. Only positions
+/// (markers, virtual markers) are paired: model outputs (angles, moments, ...) are left alone.
 template <std::floating_point Real>
 relabel_result<Real> repair_labels(const clip<Real>& raw, const relabel_options& o = {}) {
   gapless::detail::expects(o.swap_ratio > 0 && o.swap_ratio < 1 && o.min_jump_mm > 0 && o.noise_factor > 0, [&] {
@@ -105,6 +106,7 @@ relabel_result<Real> repair_labels(const clip<Real>& raw, const relabel_options&
   std::vector<pair_info> pairs;
   for (index_type a = 0; a < markers; ++a)
     for (index_type b = a + 1; b < markers; ++b) {
+      if (!c.is_position(a) || !c.is_position(b)) continue; // model outputs have no labels to swap
       std::vector<double> d;
       for (index_type r = 0; r < n; r += std::max<index_type>(1, n / 500))
         if (!c.is_gap(r, a) && !c.is_gap(r, b)) d.push_back(double((c.position(r, a) - c.position(r, b)).norm()));

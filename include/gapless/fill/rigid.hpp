@@ -164,9 +164,11 @@ auto rigid_predictor(const clip<Real>& raw, const rigid_body& method) {
 /// with an unknown name, or naming a marker twice.
 template <std::floating_point Real>
 fill_result<Real> fill_gaps(const clip<Real>& raw, const rigid_body& method, const fill_options& options = {}) {
-  return detail::fill_across_markers(
-      raw, method.donors.empty() ? std::string("rigid body (automatic donors)") : std::string("rigid body (given donors)"),
-      options, 1, detail::rigid_predictor(raw, method));
+  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
+    return detail::fill_across_markers(
+        points, method.donors.empty() ? std::string("rigid body (automatic donors)") : std::string("rigid body (given donors)"),
+        o, 1, detail::rigid_predictor(points, method));
+  });
 }
 
 } // namespace gapless::fill

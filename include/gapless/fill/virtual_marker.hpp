@@ -124,6 +124,11 @@ virtual_marker_result<Real> add_virtual_marker(const clip<Real>& c, const virtua
   typename clip<Real>::matrix data(c.frames(), c.data().cols() + 3);
   data.leftCols(c.data().cols()) = c.data();
   virtual_marker_result<Real> result{clip<Real>(std::move(names), std::move(data), c.time()), 0};
+  {
+    std::vector<point_role> roles = c.roles();
+    roles.push_back(point_role::virtual_marker);
+    result.with_marker.set_roles(std::move(roles));
+  }
   const index_type m = c.markers();
   for (index_type r = 0; r < c.frames(); ++r) {
     bool valid = true;

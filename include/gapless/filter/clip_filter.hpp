@@ -31,6 +31,10 @@ namespace gapless::filter {
 struct clip_filter_options {
   /// Threads to share the markers among (1 = the calling thread only).
   unsigned threads = 1;
+  /// Filter model outputs too (angles, forces, moments, powers: points that are not
+  /// positions, see `point_role`). Off, they are copied as they are and listed in the
+  /// report's `left_alone`.
+  bool model_outputs = false;
 };
 
 /// A valid run that a filter left as it was.
@@ -56,6 +60,8 @@ struct filter_report {
   index_type bridged_gaps = 0; ///< gaps `fill::bridged` filled for the filter (0 otherwise)
   std::vector<skipped_run> skipped;
   std::vector<replaced_sample> replaced;
+  /// Points not filtered because they are model outputs (see `clip_filter_options::model_outputs`).
+  std::vector<std::string> left_alone{};
 };
 
 template <class Real>
@@ -106,8 +112,9 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
   // straight from the filter and the rest (gaps, skipped runs) copied, so every sample is
   // read once and written once.
   filter_result<Real> result{clip<Real>(in.marker_names(), typename clip<Real>::matrix(in.frames(), in.data().cols()), in.time()),
-                             {std::move(name), 0, 0, {}, {}}};
+                             {std::move(name), 0, 0, {}, {}, {}}};
   clip<Real>& out = result.filtered;
+  out.set_roles(in.roles());
 
   const auto thread_count = static_cast<index_type>(std::min<index_type>(options.threads, std::max<index_type>(in.markers(), 1)));
   std::vector<detail::marker_runs> runs(static_cast<std::size_t>(in.markers()));
@@ -120,7 +127,8 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
       const index_type first = in.markers() * part / thread_count, last = in.markers() * (part + 1) / thread_count;
       for (index_type m = first; m < last; ++m) {
         auto& r = runs[static_cast<std::size_t>(m)];
-        r = detail::valid_runs(find_gaps(in, m), in.frames(), minimum_length);
+        if (in.is_position(m) || options.model_outputs)
+          r = detail::valid_runs(find_gaps(in, m), in.frames(), minimum_length);
         index_type row = 0; // copy what no filter writes: the rows between kept runs
         const auto copy_until = [&](index_type end) {
           if (end > row) out.data().block(row, 3 * m, end - row, 3) = in.data().block(row, 3 * m, end - row, 3);
@@ -176,6 +184,8 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
     if (e) std::rethrow_exception(e);
 
   // Reports in marker order.
+  for (index_type m = 0; m < in.markers(); ++m)
+    if (!in.is_position(m) && !options.model_outputs) result.report.left_alone.push_back(in.marker_name(m));
   for (index_type m = 0; m < in.markers(); ++m)
     for (const auto& [b, e] : runs[static_cast<std::size_t>(m)].short_runs)
       result.report.skipped.push_back({in.marker_name(m), m, b, e,

@@ -11,8 +11,10 @@
 #include <cmath>
 #include <concepts>
 #include <numbers>
+#include <cctype>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
@@ -22,12 +24,16 @@
 
 namespace gapless::geometry {
 
-/// `c` with every valid position p replaced by T(p); gaps stay gaps.
+/// `c` with every valid position p replaced by T(p); gaps stay gaps. Model outputs (angles,
+/// forces, moments, powers: points that are not positions, see `point_role`) are left as they
+/// are: they are not points in the lab's frame (a joint angle is relative to its segments; the
+/// models express forces and moments in segment frames).
 template <std::floating_point Real>
 clip<Real> transformed(const clip<Real>& c, const rigid_transform<Real>& t) {
   clip<Real> out = c;
   for (index_type m = 0; m < c.markers(); ++m)
-    for (index_type r = 0; r < c.frames(); ++r)
+    if (c.is_position(m))
+      for (index_type r = 0; r < c.frames(); ++r)
       if (!c.is_gap(r, m)) out.set_position(r, m, t(c.position(r, m)));
   return out;
 }
@@ -50,9 +56,11 @@ clip<Real> from_millimetres(const clip<Real>& c, length_unit unit) {
 
 /// Where the floor is.
 struct floor_options {
-  /// The floor's height (mm); when absent it is estimated from the lowest markers.
+  /// The floor's height (mm); when absent it is estimated from the markers that touch it.
   std::optional<double> height_mm{};
-  /// Markers to estimate from (empty: every marker), e.g. the heel and toe markers.
+  /// Markers to estimate from, e.g. the heel and toe markers. Empty: the foot markers found
+  /// by name (`is_foot_marker`); a clip without any is refused, since the lowest of other
+  /// markers (hands, hips) is not where the floor is.
   std::vector<std::string> markers{};
   /// A marker's low point: this percentile of its valid heights (robust to a stray sample).
   double percentile = 1.0;
@@ -60,9 +68,25 @@ struct floor_options {
   double clearance_mm = 0.0;
 };
 
+/// True when `name` (after any "Subject:" prefix) names a marker on the foot, one that
+/// touches the floor when the subject stands or walks: it contains TOE, HEE (heel), ANK
+/// (ankle), FOOT, FCC (calcaneus), FM1/FM2/FM5 or MT1/MT2/MT5/MTH (metatarsal heads), in any
+/// case. These are the names of Plug-in-Gait, the ISB / CAST sets and Qualisys's and Vicon's
+/// gait templates.
+inline bool is_foot_marker(std::string_view name) {
+  if (const auto colon = name.rfind(':'); colon != std::string_view::npos) name.remove_prefix(colon + 1);
+  std::string upper(name);
+  for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  for (const char* part : {"TOE", "HEE", "ANK", "FOOT", "FCC", "FM1", "FM2", "FM5", "MT1", "MT2", "MT5", "MTH"})
+    if (upper.find(part) != std::string::npos) return true;
+  return false;
+}
+
 /// The floor height: the given one, or the lowest of the markers' low points (the
-/// `percentile` of each marker's valid z values) less `clearance_mm`. Throws when no marker
-/// has a valid sample or a named marker is unknown.
+/// `percentile` of each marker's valid z values) less `clearance_mm`, over the markers named
+/// in the options or else the foot markers (`is_foot_marker`, positions only). Throws when
+/// none of them has a valid sample, a named marker is unknown or is not a position, or no
+/// marker is named and the clip has no foot marker.
 template <std::floating_point Real>
 double floor_height(const clip<Real>& c, const floor_options& o = {}) {
   if (o.height_mm) return *o.height_mm;
@@ -70,9 +94,20 @@ double floor_height(const clip<Real>& c, const floor_options& o = {}) {
     return "floor_height: percentile " + std::to_string(o.percentile) + " is outside [0, 100]";
   });
   std::vector<index_type> markers;
-  for (const auto& n : o.markers) markers.push_back(c.marker_index(n));
+  for (const auto& n : o.markers) {
+    markers.push_back(c.marker_index(n));
+    gapless::detail::expects(c.is_position(markers.back()), [&] {
+      return "floor_height: " + n + " is a model output (" + std::string(to_string(c.role(markers.back()))) +
+             "), not a marker; name markers that touch the floor";
+    });
+  }
   if (o.markers.empty())
-    for (index_type m = 0; m < c.markers(); ++m) markers.push_back(m);
+    for (index_type m = 0; m < c.markers(); ++m)
+      if (c.is_position(m) && is_foot_marker(c.marker_name(m))) markers.push_back(m);
+  gapless::detail::expects(!markers.empty(), [] {
+    return std::string("floor_height: no foot marker (toe, heel, ankle, metatarsal) to estimate the floor from; "
+                       "give the floor's height or the markers that touch the floor");
+  });
   std::optional<double> lowest;
   for (const index_type m : markers) {
     std::vector<double> z;

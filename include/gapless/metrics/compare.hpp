@@ -69,7 +69,9 @@ clip<Real> time_normalised(const clip<Real>& c, index_type frames) {
       out.row(k) = ((1 - w) * c.data().row(below).template cast<double>() +
                     w * c.data().row(below + 1).template cast<double>()).template cast<Real>();
   }
-  return clip<Real>(c.marker_names(), std::move(out), c.time());
+  clip<Real> normalised(c.marker_names(), std::move(out), c.time());
+  normalised.set_roles(c.roles());
+  return normalised;
 }
 
 /// The errors of one marker (matched by name) between a spliced and a natural take.
@@ -126,16 +128,21 @@ struct marker_match {
 template <std::floating_point Real>
 marker_match match_markers(const clip<Real>& spliced, const clip<Real>& natural) {
   marker_match match;
-  for (const auto& name : natural.marker_names())
-    if (const auto m = spliced.find_marker(name)) {
+  // Positions only: model outputs (angles, forces, ...) have no error in mm.
+  for (index_type n = 0; n < natural.markers(); ++n) {
+    if (!natural.is_position(n)) continue;
+    const auto& name = natural.marker_name(n);
+    if (const auto m = spliced.find_marker(name); m && spliced.is_position(*m)) {
       match.common.push_back(name);
       match.in_spliced.push_back(*m);
       match.in_natural.push_back(*natural.find_marker(name));
     } else {
       match.only_in_natural.push_back(name);
     }
-  for (const auto& name : spliced.marker_names())
-    if (!natural.find_marker(name)) match.only_in_spliced.push_back(name);
+  }
+  for (index_type m = 0; m < spliced.markers(); ++m)
+    if (spliced.is_position(m) && !natural.find_marker(spliced.marker_name(m)))
+      match.only_in_spliced.push_back(spliced.marker_name(m));
   return match;
 }
 

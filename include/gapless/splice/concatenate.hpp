@@ -145,6 +145,7 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
   }
 
   sentence<Real> out{gapless::clip<Real>(names, total, time_base{ready[0].take.rate(), 1}), {}, {}, std::move(notes)};
+  out.clip.set_roles(ready[0].take.roles());
   out.sources.reserve(static_cast<std::size_t>(total));
   index_type row = 0;
   for (std::size_t i = 0; i < ready.size(); ++i) {

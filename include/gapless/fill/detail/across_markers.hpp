@@ -73,10 +73,12 @@ void write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const g
 }
 
 /// A method's rebuild of one gap: positions over the gap's `span_rows`, and what it used.
+/// A prediction with no positions declines the gap, its note saying why.
 template <class Real>
 struct prediction {
   std::vector<typename clip<Real>::point> positions;
   std::string note;
+  std::optional<double> expected_error_mm{};
 };
 
 /// Fills every gap of every marker of `raw` that `predict` can rebuild.
@@ -107,8 +109,10 @@ fill_result<Real> fill_across_markers(const clip<Real>& raw, std::string method_
         if (predicted && static_cast<index_type>(predicted->positions.size()) == rows.size()) {
           write_blended(raw, result.filled, m, gaps[k], rows, predicted->positions);
           record.note = predicted->note;
+          record.expected_error_mm = predicted->expected_error_mm;
         } else {
           record.outcome = gap_outcome::method_declined;
+          if (predicted) record.note = predicted->note;
         }
       }
       result.report.gaps.push_back(std::move(record));
@@ -148,7 +152,8 @@ auto channelwise_predictor(const clip<Real>& raw, const channelwise<F>& method, 
     std::vector<Real> values;
     for_each_interpolation<F, Real>(gaps, plan, o, raw.frames(), [&](const std::vector<Real>& knots, const std::vector<Real>& at) {
       for (int a = 0; a < 3; ++a) {
-        evaluate_channel<F>(raw.channel_span(m, static_cast<axis>(a)), knots, at, method.options, values);
+        evaluate_channel<F>(raw.channel_span(m, static_cast<axis>(a)), knots, at, method.options, values,
+                            o.extrapolation_damping_frames);
         for (std::size_t i = 0; i < at.size(); ++i) {
           const auto r = static_cast<index_type>(at[i]);
           if (r >= rows.lo && r <= rows.hi) p.positions[static_cast<std::size_t>(r - rows.lo)][a] = values[i];
