@@ -2,13 +2,17 @@
 #   make demo    build the CLI; synthesise takes, repair, segment, splice and compare them (gapless demo)
 #   make test    build and run every test, in release and under ASan/UBSan
 #   make bench   build and run the benchmarks (Google Benchmark)
+#   make fuzz    the C3D reader under libFuzzer (clang 14, ASan + UBSan), FUZZ_RUNS executions
 JOBS ?= 2
 BUILD_PACKAGES := cmake make g++ libeigen3-dev libcli11-dev nlohmann-json3-dev
-TEST_PACKAGES  := $(BUILD_PACKAGES) doctest-dev chromium
+TEST_PACKAGES  := $(BUILD_PACKAGES) doctest-dev chromium clang-14 libclang-rt-14-dev
+FUZZ_PACKAGES  := libeigen3-dev clang-14 libclang-rt-14-dev
 BENCH_PACKAGES := $(BUILD_PACKAGES) libbenchmark-dev libboost-dev libgsl-dev
 DEMO_DIR ?= demo-output
+FUZZ_RUNS ?= 1000000
+FUZZ_DATA ?= ../shared/data/c3d
 
-.PHONY: demo test test-release test-asan bench clean
+.PHONY: demo test test-release test-asan bench fuzz clean
 
 demo:
 	@.ci/ensure-packages $(BUILD_PACKAGES)
@@ -35,6 +39,12 @@ bench:
 	cmake --preset bench
 	cmake --build --preset bench -j$(JOBS)
 	build/bench/bench/gapless-bench --benchmark_counters_tabular=true
+
+# Corpus, artifacts and binaries in build/fuzz (kept between runs); see docs/reference/c3d.md, "Hardening".
+fuzz:
+	@.ci/ensure-packages $(FUZZ_PACKAGES)
+	tests/fuzz/run_fuzz.sh . build/fuzz $(FUZZ_DATA) -runs=$(FUZZ_RUNS) -timeout=30 -rss_limit_mb=2048 \
+	  -malloc_limit_mb=1024 -max_len=8192
 
 clean:
 	rm -rf build $(DEMO_DIR)

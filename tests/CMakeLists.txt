@@ -15,7 +15,8 @@ foreach(source IN LISTS gapless_test_sources)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE gapless_test_main gapless::gapless doctest::doctest)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
-  target_compile_definitions(${name} PRIVATE GAPLESS_C3D_DATA_DIR="${GAPLESS_C3D_DATA_DIR}")
+  target_compile_definitions(${name} PRIVATE GAPLESS_C3D_DATA_DIR="${GAPLESS_C3D_DATA_DIR}"
+                                             GAPLESS_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
   if(TARGET gapless_c3d)
     target_link_libraries(${name} PRIVATE gapless_c3d)
   endif()
@@ -58,4 +59,18 @@ if(TARGET gapless-quickstart)
   add_test(NAME docs_readme_example
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR}/README.md
             ${PROJECT_SOURCE_DIR}/examples/quickstart/quickstart.cpp $<TARGET_FILE:gapless-quickstart>)
+endif()
+
+# The C3D reader under libFuzzer (tests/fuzz): a one-minute run when clang-14 and its libFuzzer
+# runtime are installed, skipped visibly (exit 77) otherwise. `make fuzz` runs the long one.
+# Every kept input is also replayed without clang by a case of c3d_test.
+add_test(NAME c3d_fuzz_short
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz
+          ${GAPLESS_C3D_DATA_DIR} -max_total_time=60 -timeout=30 -rss_limit_mb=2048 -malloc_limit_mb=1024 -max_len=8192)
+set_tests_properties(c3d_fuzz_short PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+if(TARGET gapless_c3d)
+  # The generator of the committed seeds (tests/fuzz/seeds) and hostile inputs (tests/fuzz/corpus).
+  add_executable(c3d_make_seeds fuzz/make_seeds.cpp)
+  target_include_directories(c3d_make_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+  target_link_libraries(c3d_make_seeds PRIVATE gapless_c3d)
 endif()
