@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include "c3d/c3d.hpp"
+#include "fuzz/c3d_builder.hpp"
+#include "fuzz/c3d_fuzz_check.hpp"
 
 #include <bit>
 #include <chrono>
@@ -14,6 +16,7 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -699,4 +702,182 @@ TEST_CASE("c3d: the example of docs/reference/c3d.md") {
   CHECK(back.residuals(5, 1) == 0.0f); // filled samples are marked as processed
   std::filesystem::remove(in);
   std::filesystem::remove(out);
+}
+
+// --- hostile input: bounded work (docs/reference/c3d.md, "Hardening") ----------------------
+
+namespace {
+
+using c3d::testing::file_builder;
+
+/// The renaming of the reader before it was made O(n log n), kept as the reference.
+std::vector<std::string> reference_unique_names(const std::vector<std::string>& labels) {
+  std::set<std::string> taken(labels.begin(), labels.end()), used;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    std::string name = labels[i];
+    if (name.empty()) {
+      name = "POINT" + std::to_string(i + 1);
+      for (int k = 2; taken.count(name) || used.count(name); ++k) name = "POINT" + std::to_string(i + 1) + "_" + std::to_string(k);
+    } else if (used.count(name)) {
+      std::string candidate;
+      for (int k = 2;; ++k) {
+        candidate = name + "_" + std::to_string(k);
+        if (!taken.count(candidate) && !used.count(candidate)) break;
+      }
+      name = candidate;
+    }
+    used.insert(name);
+    names.push_back(name);
+  }
+  return names;
+}
+
+/// A float file of `points` points and no frames whose labels are in LABELS, LABELS2, ... of
+/// `per_part` labels each.
+std::vector<std::byte> labels_file(const std::vector<std::string>& labels, std::size_t per_part) {
+  file_builder b(c3d::processor_type::intel, true);
+  b.points = static_cast<std::uint16_t>(labels.size());
+  b.group("POINT", 1);
+  b.integers(1, "FRAMES", {0}, {});
+  for (std::size_t at = 0, part = 1; at < labels.size(); at += per_part, ++part)
+    b.strings(1, part == 1 ? "LABELS" : "LABELS" + std::to_string(part),
+              std::vector<std::string>(labels.begin() + static_cast<std::ptrdiff_t>(at),
+                                       labels.begin() + static_cast<std::ptrdiff_t>(std::min(labels.size(), at + per_part))));
+  return b.bytes();
+}
+
+/// A float file announcing frames first..last through TRIAL, with the given points and no data.
+std::vector<std::byte> forged_frames_file(std::uint16_t points, std::uint32_t last) {
+  file_builder b(c3d::processor_type::intel, true);
+  b.points = points;
+  b.group("POINT", 1);
+  b.group("TRIAL", 2);
+  b.integers(2, "ACTUAL_START_FIELD", {1, 0}, {2});
+  b.integers(2, "ACTUAL_END_FIELD", {static_cast<std::int16_t>(last & 0xffffu), static_cast<std::int16_t>(last >> 16)}, {2});
+  return b.bytes();
+}
+
+} // namespace
+
+TEST_CASE("c3d: repeated and empty labels are renamed as before (R_ASIS_2, POINTn), in O(n log n)") {
+  // Small label lists drawn from names that collide with each other's renamings.
+  const std::vector<std::string> alphabet{"", "A", "A_2", "A_3", "A_2_2", "B", "POINT1", "POINT2", "POINT2_2", "POINT3_2"};
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<std::string> labels(1 + rng() % 9);
+    for (auto& l : labels) l = alphabet[rng() % alphabet.size()];
+    CAPTURE(trial);
+    const auto rec = c3d::read(labels_file(labels, 1 + rng() % 4), "labels.c3d");
+    CHECK(rec.labels == labels);
+    CHECK(rec.points.marker_names() == reference_unique_names(labels));
+  }
+  // 65 535 identical labels (a 400 KB file; the old renaming took minutes): R_ASIS, R_ASIS_2, ...
+  const std::vector<std::string> same(65535, "R_ASIS");
+  const auto rec = c3d::read(labels_file(same, 255), "same.c3d");
+  REQUIRE(rec.points.markers() == 65535);
+  CHECK(rec.points.marker_name(0) == "R_ASIS");
+  CHECK(rec.points.marker_name(1) == "R_ASIS_2");
+  CHECK(rec.points.marker_name(65534) == "R_ASIS_65535");
+  CHECK(rec.warnings.size() == 65534);
+  CHECK(rec.warnings.back() == "point 65535 repeats the label \"R_ASIS\"; renamed R_ASIS_65535");
+}
+
+TEST_CASE("c3d: 65 535 LABELSn parts of one label each are joined in order, in O(n)") {
+  std::vector<std::string> labels;
+  for (int i = 0; i < 65535; ++i) labels.push_back("M" + std::to_string(i));
+  const auto rec = c3d::read(labels_file(labels, 1), "parts.c3d");
+  CHECK(rec.labels == labels);
+  CHECK(rec.points.marker_names() == labels);
+  CHECK(rec.find_parameter("POINT", "LABELS65535") != nullptr);
+}
+
+TEST_CASE("c3d: frame counts are checked against the file size before anything is allocated") {
+  // 2^31 frames x 65535 points announced by a 1.5 KB file.
+  const auto forged = forged_frames_file(65535, 2147483648u);
+  REQUIRE(forged.size() < 2048);
+  CHECK_THROWS_WITH_AS(c3d::read(forged, "forged.c3d"),
+                       doctest::Contains("forged.c3d: byte 1024: the data section (2147483648 frames x 65535 points and 0 analog words"),
+                       c3d::format_error);
+  // No points and no analog: a frame counts as one byte, so 2^31 frames need 2 GiB.
+  const auto empty = forged_frames_file(0, 2147483648u);
+  CHECK_THROWS_WITH_AS(c3d::read(empty, "empty.c3d"),
+                       doctest::Contains("empty.c3d: byte 1024: the data section (2147483648 frames from "
+                                         "TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD, with 0 points and 0 analog words"),
+                       c3d::format_error);
+  CHECK_THROWS_AS(c3d::read(forged_frames_file(0, 1), "one.c3d"), c3d::format_error); // not one byte after the data start
+
+  // The writer gives such frames their byte, so a recording without points reads back whole.
+  c3d::recording rec;
+  rec.points = gapless::clip<double>({}, Index(5000), {100.0, 1});
+  const auto bytes = c3d::write(rec);
+  CHECK(bytes.size() == 6144); // header, parameters, 5000 bytes rounded up to blocks
+  const auto back = c3d::read(bytes, "no points.c3d");
+  CHECK(back.points.frames() == 5000);
+  CHECK(back.points.markers() == 0);
+}
+
+TEST_CASE("c3d: a character parameter of string length 0 gives at most 65535 empty strings") {
+  c3d::parameter p;
+  p.type = c3d::parameter_type::character;
+  p.dimensions = {0, 255, 255, 255, 255}; // 4e9 columns, no characters
+  CHECK(p.as_strings().size() == 65535);
+  p.dimensions = {0, 3};
+  CHECK(p.as_strings() == std::vector<std::string>{"", "", ""});
+
+  file_builder b(c3d::processor_type::intel, true);
+  b.points = 1;
+  b.last_frame = 1;
+  b.group("POINT", 1);
+  b.entry("LABELS", 1, {0xff, 5, 0, 255, 255, 255, 255, 0});
+  b.data = {1, 2, 3, 0};
+  const auto rec = c3d::read(b.bytes(), "zero-length labels.c3d");
+  CHECK(rec.points.marker_names() == std::vector<std::string>{"POINT1"});
+}
+
+TEST_CASE("c3d: read(path) decodes the data in chunks and gives what read(span) gives") {
+  const std::string tag = std::to_string(std::random_device{}());
+  const auto path = std::filesystem::temp_directory_path() / ("gapless_c3d_chunks_" + tag + ".c3d");
+  // 3 markers and 2 analog channels x 4: 80 bytes a frame, so 120 000 frames span three 4 MiB chunks.
+  const auto bytes = c3d::write(synthetic_recording(120000, 1, gapless::length_unit::millimetre));
+  {
+    std::ofstream out(path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  const auto from_file = c3d::read(path), from_memory = c3d::read(bytes, path.string());
+  check_same_recording(from_file, from_memory);
+  CHECK(from_file.warnings == from_memory.warnings);
+  // Integer storage and an error: the same from a file as from memory.
+  for (const char* format : {"SIGNED", "UNSIGNED"}) {
+    const auto file = integer_file(format);
+    {
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
+    }
+    check_same_recording(c3d::read(path), c3d::read(file, "integer.c3d"));
+  }
+  std::filesystem::resize_file(path, 1030); // 6 of the 20 data bytes
+  CHECK_THROWS_WITH_AS(c3d::read(path), doctest::Contains("runs past the end of the file"), c3d::format_error);
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("c3d: every kept fuzz input and seed reads, fails cleanly, writes and reads back (tests/fuzz)") {
+  const std::filesystem::path fuzz_dir{GAPLESS_FUZZ_DIR};
+  const std::string tag = std::to_string(std::random_device{}());
+  const auto scratch = std::filesystem::temp_directory_path() / ("gapless_c3d_replay_" + tag + ".c3d");
+  int inputs = 0, recordings = 0;
+  for (const char* folder : {"corpus", "seeds"})
+    for (const auto& entry : std::filesystem::directory_iterator(fuzz_dir / folder)) {
+      if (!entry.is_regular_file()) continue;
+      CAPTURE(entry.path().string());
+      const auto bytes = load_bytes(entry.path());
+      bool read_one = false;
+      CHECK_NOTHROW(read_one = c3d::testing::check_input(bytes, scratch));
+      ++inputs;
+      recordings += read_one ? 1 : 0;
+    }
+  std::filesystem::remove(scratch);
+  MESSAGE(inputs << " kept fuzz inputs and seeds, " << recordings << " of them read as recordings");
+  CHECK(inputs >= 15);
+  CHECK(recordings >= 10);
 }

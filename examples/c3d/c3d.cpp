@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cassert>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <optional>
-#include <set>
 #include <system_error>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 namespace gapless::c3d {
@@ -21,6 +23,9 @@ constexpr std::uint64_t block_bytes = 512;
 constexpr std::uint8_t data_format_key = 0x50; // 'P': frames of 3D points + analog samples
 constexpr std::uint16_t event_label_key = 12345;
 constexpr int max_header_events = 18;
+/// The most points a file can have (header word 2 is 16 bits); also the most empty strings a
+/// character parameter of string length 0 gives, and the most LABELS / DESCRIPTIONS read.
+constexpr std::size_t max_points = 65535;
 
 std::string trim_right(std::string s) {
   while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
@@ -54,24 +59,38 @@ float vax_to_float(std::uint8_t b0, std::uint8_t b1, std::uint8_t b2, std::uint8
 
 // --- reading ---------------------------------------------------------------------------------
 
-/// Bounds-checked access to the file's bytes in the file's processor format.
+/// Bounds-checked access to the file's bytes in the file's processor format. `bytes` holds the
+/// file from byte 0: all of it (memory input), or the part loaded so far by `load_to` (a file
+/// read from disk, whose data section is then read in chunks; see `read(path)`).
 struct byte_source {
   std::span<const std::byte> bytes;
   std::string_view name;
   processor_type processor = processor_type::intel;
+  std::uint64_t file_size = 0; ///< of the whole file, loaded or not
+  /// Loads the file up to at least the given end (<= file_size) and returns all that is loaded.
+  std::function<std::span<const std::byte>(std::uint64_t)> load_to;
 
-  std::uint64_t size() const noexcept { return bytes.size(); }
+  std::uint64_t size() const noexcept { return file_size; }
 
   [[noreturn]] void fail(std::uint64_t offset, const std::string& what) const { throw format_error(name, offset, what); }
 
-  /// Throws unless [offset, offset + count) lies inside the file.
-  void need(std::uint64_t offset, std::uint64_t count, std::string_view what) const {
+  /// Throws unless [offset, offset + count) lies inside the file; then those bytes can be read.
+  void need(std::uint64_t offset, std::uint64_t count, std::string_view what) {
     if (offset > size() || count > size() - offset)
       fail(offset, std::string(what) + " needs " + std::to_string(count) + " bytes but the file ends at byte " +
                        std::to_string(size()));
+    hold(offset + count);
+  }
+  /// Makes the bytes before `end` (at most the file size, already checked) readable.
+  void hold(std::uint64_t end) {
+    assert(end <= size());
+    if (end > bytes.size() && load_to) bytes = load_to(end);
   }
 
-  std::uint8_t u8(std::uint64_t o) const noexcept { return std::to_integer<std::uint8_t>(bytes[o]); }
+  std::uint8_t u8(std::uint64_t o) const noexcept {
+    assert(o < bytes.size());
+    return std::to_integer<std::uint8_t>(bytes[o]);
+  }
   std::int8_t i8(std::uint64_t o) const noexcept { return static_cast<std::int8_t>(u8(o)); }
   std::uint16_t u16(std::uint64_t o) const noexcept {
     const std::uint16_t a = u8(o), b = u8(o + 1);
@@ -96,13 +115,14 @@ std::string quoted(std::string_view group_name, std::string_view name) {
 }
 
 /// Reads a description whose length byte would sit at `pos`, inside an entry ending at `end`.
-std::string read_description(const byte_source& src, std::uint64_t pos, std::uint64_t end, const std::string& what,
+std::string read_description(byte_source& src, std::uint64_t pos, std::uint64_t end, const std::string& what,
                              std::vector<std::string>& warnings) {
   if (pos >= end) {
     warnings.push_back(what + ": the description-length byte is missing (the next entry starts right after the data); "
                               "description taken as empty");
     return {};
   }
+  src.hold(pos + 1);
   std::uint64_t length = src.u8(pos);
   const std::uint64_t room = end - pos - 1;
   if (length > room) {
@@ -110,12 +130,14 @@ std::string read_description(const byte_source& src, std::uint64_t pos, std::uin
                        std::to_string(room) + " bytes before the next entry");
     length = room;
   }
+  src.hold(pos + 1 + length);
   std::string text(length, ' ');
   for (std::uint64_t i = 0; i < length; ++i) text[i] = static_cast<char>(src.u8(pos + 1 + i));
   return text;
 }
 
-void parse_parameters(const byte_source& src, std::uint64_t start, recording& rec) {
+void parse_parameters(byte_source& src, std::uint64_t start, recording& rec) {
+  std::unordered_map<int, std::string> group_names; // id -> name of the first group with that id
   std::uint64_t p = start;
   while (true) {
     if (p >= src.size()) src.fail(p, "the parameter section ends at the end of the file without a terminator");
@@ -145,6 +167,7 @@ void parse_parameters(const byte_source& src, std::uint64_t start, recording& re
       g.name = name;
       g.locked = name_length < 0;
       g.description = read_description(src, q + 2, end, "group " + name, rec.warnings);
+      group_names.emplace(g.id, g.name);
       rec.groups.push_back(std::move(g));
     } else {
       parameter prm;
@@ -153,6 +176,7 @@ void parse_parameters(const byte_source& src, std::uint64_t start, recording& re
       prm.locked = name_length < 0;
       std::uint64_t pos = q + 2;
       if (pos + 2 > end) src.fail(pos, "parameter \"" + name + "\" ends before its type and dimension bytes");
+      src.hold(pos + 2);
       const std::int8_t type = src.i8(pos);
       if (type != -1 && type != 1 && type != 2 && type != 4)
         src.fail(pos, "parameter \"" + name + "\" has type byte " + std::to_string(type) + "; expected -1, 1, 2 or 4");
@@ -161,6 +185,7 @@ void parse_parameters(const byte_source& src, std::uint64_t start, recording& re
       pos += 2;
       if (dims > end - pos) src.fail(pos, "parameter \"" + name + "\" has more dimension bytes than the entry holds");
       const std::uint64_t room = end - pos - dims;
+      src.hold(pos + dims);
       for (std::uint64_t d = 0; d < dims; ++d) prm.dimensions.push_back(src.u8(pos + d));
       // The element count, saturated just above `room` so the product cannot overflow.
       std::uint64_t count = 1;
@@ -174,6 +199,7 @@ void parse_parameters(const byte_source& src, std::uint64_t start, recording& re
         src.fail(pos, "parameter \"" + name + "\" declares " + std::to_string(count) + " elements of " +
                           std::to_string(element) + " bytes but only " + std::to_string(room) +
                           " bytes remain before the next entry");
+      src.hold(pos + count * element);
       prm.data.resize(static_cast<std::size_t>(count * element));
       for (std::uint64_t i = 0; i < count; ++i) {
         const std::uint64_t at = pos + i * element;
@@ -191,32 +217,20 @@ void parse_parameters(const byte_source& src, std::uint64_t start, recording& re
       }
       pos += count * element;
       std::string where = "parameter " + name;
-      for (const group& g : rec.groups)
-        if (g.id == prm.group_id) {
-          where = "parameter " + g.name + ":" + name;
-          break;
-        }
+      if (auto it = group_names.find(prm.group_id); it != group_names.end()) where = "parameter " + it->second + ":" + name;
       prm.description = read_description(src, pos, end, where, rec.warnings);
       rec.parameters.push_back(std::move(prm));
     }
     if (last) break;
     p = end;
   }
-  std::unordered_map<int, std::string> names;
-  for (const group& g : rec.groups) names.emplace(g.id, g.name);
   for (parameter& prm : rec.parameters) {
-    if (auto it = names.find(prm.group_id); it != names.end())
+    if (auto it = group_names.find(prm.group_id); it != group_names.end())
       prm.group = it->second;
     else
       rec.warnings.push_back("parameter " + prm.name + " refers to group id " + std::to_string(prm.group_id) +
                              ", which the file does not define");
   }
-}
-
-const parameter* find_in(const std::vector<parameter>& parameters, std::string_view group_name, std::string_view name) {
-  for (const parameter& p : parameters)
-    if (p.group == group_name && p.name == name) return &p;
-  return nullptr;
 }
 
 /// The role of every point: those named in POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS or
@@ -239,42 +253,62 @@ std::vector<point_role> roles_of(const std::vector<parameter>& parameters, const
   return roles;
 }
 
-/// LABELS, LABELS2, LABELS3, ... of a group, concatenated.
+/// LABELS, LABELS2, LABELS3, ... of a group, concatenated (the first max_points of them).
+/// O(parameters + strings): the group's
+/// parameters are indexed by name once (the first of a repeated name counts, as in
+/// `recording::find_parameter`).
 std::vector<std::string> numbered_strings(const std::vector<parameter>& parameters, std::string_view group_name,
                                           std::string_view base) {
+  std::unordered_map<std::string_view, const parameter*> by_name;
+  for (const parameter& p : parameters)
+    if (p.group == group_name) by_name.emplace(p.name, &p);
   std::vector<std::string> out;
-  for (int k = 1;; ++k) {
+  for (int k = 1; out.size() < max_points; ++k) {
     const std::string name = k == 1 ? std::string(base) : std::string(base) + std::to_string(k);
-    const parameter* p = find_in(parameters, group_name, name);
-    if (!p) break;
-    for (auto& s : p->as_strings()) out.push_back(trim(std::move(s)));
+    const auto it = by_name.find(name);
+    if (it == by_name.end()) break;
+    // At most max_points in all (no file has more points, so no more are ever used): parts of
+    // empty strings (dimensions {0, 255, 255}) cannot add up to billions.
+    for (auto& s : it->second->as_strings()) {
+      if (out.size() == max_points) break;
+      if (s.empty())
+        out.emplace_back();
+      else
+        out.push_back(trim(std::move(s)));
+    }
   }
   return out;
 }
 
-/// Marker names for the clip: empty labels become POINTn, repeats get _2, _3, ...
+/// Marker names for the clip: empty labels become POINTn, repeats get _2, _3, ... (the smallest
+/// suffix that is neither a label of the file nor a name given before). O(n log n): the search
+/// for a repeated label's suffix resumes where the previous one for that label stopped (names
+/// are only ever added, so every smaller suffix is still taken), and each name in `taken`
+/// is skipped at most once per label it extends.
 std::vector<std::string> unique_names(const std::vector<std::string>& labels, std::vector<std::string>* warnings) {
-  std::set<std::string> taken(labels.begin(), labels.end());
-  std::set<std::string> used;
+  std::unordered_set<std::string> taken(labels.begin(), labels.end()); // the labels, then every name given
+  std::unordered_map<std::string, int> next_suffix;                    // repeated label -> first suffix to try
+  std::unordered_set<std::string> used;
   std::vector<std::string> names;
   names.reserve(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i) {
     std::string name = labels[i];
     if (name.empty()) {
       name = "POINT" + std::to_string(i + 1);
-      for (int k = 2; taken.count(name) || used.count(name); ++k) name = "POINT" + std::to_string(i + 1) + "_" + std::to_string(k);
+      for (int k = 2; taken.count(name); ++k)
+        name = "POINT" + std::to_string(i + 1) + "_" + std::to_string(k);
       if (warnings) warnings->push_back("point " + std::to_string(i + 1) + " has an empty label; named " + name);
     } else if (used.count(name)) {
-      std::string candidate;
-      for (int k = 2;; ++k) {
-        candidate = name + "_" + std::to_string(k);
-        if (!taken.count(candidate) && !used.count(candidate)) break;
-      }
+      int& k = next_suffix.try_emplace(name, 2).first->second;
+      std::string candidate = name + "_" + std::to_string(k);
+      while (taken.count(candidate)) candidate = name + "_" + std::to_string(++k);
+      ++k;
       if (warnings)
         warnings->push_back("point " + std::to_string(i + 1) + " repeats the label \"" + name + "\"; renamed " + candidate);
       name = candidate;
     }
     used.insert(name);
+    taken.insert(name);
     names.push_back(std::move(name));
   }
   return names;
@@ -325,8 +359,11 @@ std::vector<std::string> parameter::as_strings() const {
   }
   const std::size_t length = static_cast<std::size_t>(dimensions[0]);
   if (length == 0) {
+    // No characters at all: one empty string per column, at most max_points, so
+    // that a few dimension bytes ({0, 255, 255, 255, 255}) cannot ask for billions of strings.
     std::size_t count = 1;
-    for (std::size_t d = 1; d < dimensions.size(); ++d) count *= static_cast<std::size_t>(dimensions[d]);
+    for (std::size_t d = 1; d < dimensions.size(); ++d)
+      count = std::min(count * static_cast<std::size_t>(std::clamp(dimensions[d], 0, 255)), max_points);
     out.assign(count, std::string());
     return out;
   }
@@ -454,8 +491,99 @@ parameter* recording::find_parameter(std::string_view group_name, std::string_vi
 
 // --- read ------------------------------------------------------------------------------------
 
-recording read(std::span<const std::byte> bytes, std::string_view name_for_messages) {
-  byte_source src{bytes, name_for_messages};
+namespace {
+
+/// Where the data section is and how a frame is laid out, once the header and parameters are read.
+struct data_layout {
+  std::uint64_t offset = 0; ///< of the first frame in the file
+  Eigen::Index frames = 0, markers = 0;
+  std::uint32_t analog_per_frame = 0, channels = 0;
+  std::uint64_t frame_bytes = 0;
+  bool float_storage = true, analog_unsigned = false;
+  float scale = -1.0f, abs_scale = 1.0f;
+  std::vector<double> unit_scale; ///< per point: mm per file unit for markers, 1 for model outputs
+};
+
+/// Decodes frames [first, first + count) from `src`, the first of them at byte `at` of `src`
+/// (which must hold count · frame_bytes bytes from there), into rows of `xyz` and of `rec`'s
+/// residuals, camera masks and analog samples (all already sized for every frame).
+void decode_frames(const byte_source& src, std::uint64_t at, Eigen::Index first, Eigen::Index count, const data_layout& d,
+                   Eigen::MatrixXd& xyz, recording& rec) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Index markers = d.markers;
+  const float scale = d.scale, abs_scale = d.abs_scale;
+  if (d.frame_bytes > 0) {
+    for (Eigen::Index f = first; f < first + count; ++f) {
+      std::uint64_t o = at + std::uint64_t(f - first) * d.frame_bytes;
+      for (Eigen::Index m = 0; m < markers; ++m) {
+        float x, y, z, residual = -1.0f;
+        std::uint8_t mask = 0;
+        bool valid;
+        if (d.float_storage) {
+          x = src.f32(o);
+          y = src.f32(o + 4);
+          z = src.f32(o + 8);
+          const float w = src.f32(o + 12);
+          o += 16;
+          // The fourth word is the integer word as a float: negative (or, read as a signed
+          // 16-bit word, >= 32768) means invalid.
+          valid = w >= 0.0f && w < 32768.0f;
+          if (valid) {
+            const auto word = static_cast<std::uint32_t>(w);
+            mask = static_cast<std::uint8_t>((word >> 8) & 0x7fu);
+            residual = float(word & 0xffu) * abs_scale;
+          }
+        } else {
+          x = float(src.i16(o)) * scale;
+          y = float(src.i16(o + 2)) * scale;
+          z = float(src.i16(o + 4)) * scale;
+          const std::int16_t w = src.i16(o + 6);
+          o += 8;
+          valid = w >= 0;
+          if (valid) {
+            mask = static_cast<std::uint8_t>((w >> 8) & 0x7f);
+            residual = float(w & 0xff) * abs_scale;
+          }
+        }
+        if (valid && x == 0 && y == 0 && z == 0) valid = false;
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) valid = false;
+        if (valid) {
+          const double k = d.unit_scale[static_cast<std::size_t>(m)];
+          xyz(f, 3 * m) = double(x) * k;
+          xyz(f, 3 * m + 1) = double(y) * k;
+          xyz(f, 3 * m + 2) = double(z) * k;
+          rec.residuals(f, m) = residual;
+          rec.camera_masks(f, m) = mask;
+        } else {
+          xyz(f, 3 * m) = xyz(f, 3 * m + 1) = xyz(f, 3 * m + 2) = nan;
+          rec.residuals(f, m) = -1.0f;
+          rec.camera_masks(f, m) = 0;
+        }
+      }
+      for (std::uint32_t s = 0; s < d.analog_per_frame && d.channels > 0; ++s) {
+        const Eigen::Index row = f * static_cast<Eigen::Index>(d.analog_per_frame) + static_cast<Eigen::Index>(s);
+        for (std::uint32_t c = 0; c < d.channels; ++c) {
+          float v;
+          if (d.float_storage) {
+            v = src.f32(o);
+            o += 4;
+          } else {
+            v = d.analog_unsigned ? float(src.u16(o)) : float(src.i16(o));
+            o += 2;
+          }
+          rec.analog(row, static_cast<Eigen::Index>(c)) = v;
+        }
+      }
+    }
+  }
+}
+
+/// Decodes the whole data section, given the layout, into the matrices (sized for it).
+using data_reader = std::function<void(const data_layout&, Eigen::MatrixXd&, recording&)>;
+
+/// Everything but the data section: header, parameters, layout checks, labels; `read_data` then
+/// fills the data, and the clip is made.
+recording read_recording(byte_source& src, const data_reader& read_data) {
   recording rec;
 
   src.need(0, block_bytes, "the header");
@@ -595,17 +723,30 @@ recording read(std::span<const std::byte> bytes, std::string_view name_for_messa
     any_valid_start = true;
     if (offset > src.size()) continue;
     const std::uint64_t room = src.size() - offset;
+    // A frame without points or analog holds no bytes; it counts as one, so that no count is
+    // accepted that the file's size does not bound.
     for (std::size_t r = 0; r < ranges.size() && !chosen; ++r) {
-      if (frame_bytes == 0 || ranges[r].count <= room / frame_bytes) chosen = std::make_pair(s, r);
+      if (ranges[r].count <= room / std::max<std::uint64_t>(frame_bytes, 1)) chosen = std::make_pair(s, r);
     }
   }
   if (!any_valid_start)
     src.fail(16, "neither the header (block " + std::to_string(header_data_start) + ") nor POINT:DATA_START points to a data block after the parameter section (block " +
                      std::to_string(parameter_block) + ")");
-  if (!chosen)
-    src.fail(first_valid_offset, "the data section (" + std::to_string(ranges.front().count) + " frames of " +
-                                     std::to_string(frame_bytes) + " bytes from " + ranges.front().source +
-                                     ") runs past the end of the file (" + std::to_string(src.size()) + " bytes)");
+  if (!chosen) {
+    const frame_range& r = ranges.front();
+    const std::uint64_t room = first_valid_offset < src.size() ? src.size() - first_valid_offset : 0;
+    if (frame_bytes == 0)
+      src.fail(first_valid_offset, "the data section (" + std::to_string(r.count) + " frames from " + r.source +
+                                       ", with 0 points and 0 analog words per frame) runs past the end of the file: "
+                                       "a frame without data counts as 1 byte, and " + std::to_string(room) +
+                                       " bytes follow the data start (the file has " + std::to_string(src.size()) + " bytes)");
+    src.fail(first_valid_offset, "the data section (" + std::to_string(r.count) + " frames x " + std::to_string(points) +
+                                     " points and " + std::to_string(header_analog_words) + " analog words, " +
+                                     std::to_string(frame_bytes) + " bytes per frame, from " + r.source + ") needs " +
+                                     std::to_string(r.count * frame_bytes) + " bytes and runs past the end of the file (" +
+                                     std::to_string(room) + " bytes follow the data start; the file has " +
+                                     std::to_string(src.size()) + " bytes)");
+  }
   const auto [start_index, range_index] = *chosen;
   for (std::size_t s = 0; s < starts.size(); ++s)
     if (s != start_index && starts[s].first != starts[start_index].first)
@@ -658,76 +799,22 @@ recording read(std::span<const std::byte> bytes, std::string_view name_for_messa
   rec.analog.resize(frames * static_cast<Eigen::Index>(analog_per_frame), static_cast<Eigen::Index>(channels));
   const parameter* analog_format = rec.find_parameter("ANALOG", "FORMAT");
   const bool analog_unsigned = !float_storage && analog_format && trim(analog_format->as_string()) == "UNSIGNED";
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-  if (frame_bytes > 0) {
-    for (Eigen::Index f = 0; f < frames; ++f) {
-      std::uint64_t o = data_offset + std::uint64_t(f) * frame_bytes;
-      for (Eigen::Index m = 0; m < markers; ++m) {
-        float x, y, z, residual = -1.0f;
-        std::uint8_t mask = 0;
-        bool valid;
-        if (float_storage) {
-          x = src.f32(o);
-          y = src.f32(o + 4);
-          z = src.f32(o + 8);
-          const float w = src.f32(o + 12);
-          o += 16;
-          // The fourth word is the integer word as a float: negative (or, read as a signed
-          // 16-bit word, >= 32768) means invalid.
-          valid = w >= 0.0f && w < 32768.0f;
-          if (valid) {
-            const auto word = static_cast<std::uint32_t>(w);
-            mask = static_cast<std::uint8_t>((word >> 8) & 0x7fu);
-            residual = float(word & 0xffu) * abs_scale;
-          }
-        } else {
-          x = float(src.i16(o)) * scale;
-          y = float(src.i16(o + 2)) * scale;
-          z = float(src.i16(o + 4)) * scale;
-          const std::int16_t w = src.i16(o + 6);
-          o += 8;
-          valid = w >= 0;
-          if (valid) {
-            mask = static_cast<std::uint8_t>((w >> 8) & 0x7f);
-            residual = float(w & 0xff) * abs_scale;
-          }
-        }
-        if (valid && x == 0 && y == 0 && z == 0) valid = false;
-        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) valid = false;
-        if (valid) {
-          const double k = unit_scale[static_cast<std::size_t>(m)];
-          xyz(f, 3 * m) = double(x) * k;
-          xyz(f, 3 * m + 1) = double(y) * k;
-          xyz(f, 3 * m + 2) = double(z) * k;
-          rec.residuals(f, m) = residual;
-          rec.camera_masks(f, m) = mask;
-        } else {
-          xyz(f, 3 * m) = xyz(f, 3 * m + 1) = xyz(f, 3 * m + 2) = nan;
-          rec.residuals(f, m) = -1.0f;
-          rec.camera_masks(f, m) = 0;
-        }
-      }
-      for (std::uint32_t s = 0; s < analog_per_frame && channels > 0; ++s) {
-        const Eigen::Index row = f * static_cast<Eigen::Index>(analog_per_frame) + static_cast<Eigen::Index>(s);
-        for (std::uint32_t c = 0; c < channels; ++c) {
-          float v;
-          if (float_storage) {
-            v = src.f32(o);
-            o += 4;
-          } else {
-            v = analog_unsigned ? float(src.u16(o)) : float(src.i16(o));
-            o += 2;
-          }
-          rec.analog(row, static_cast<Eigen::Index>(c)) = v;
-        }
-      }
-    }
-  }
+  read_data(data_layout{data_offset, frames, markers, analog_per_frame, channels, frame_bytes, float_storage,
+                        analog_unsigned, scale, abs_scale, unit_scale},
+            xyz, rec);
   rec.points = gapless::clip<double>(std::move(names), std::move(xyz),
                                      time_base{double(rate), static_cast<long>(range.first)});
   rec.points.set_roles(roles);
   return rec;
+}
+
+} // namespace
+
+recording read(std::span<const std::byte> bytes, std::string_view name_for_messages) {
+  byte_source src{bytes, name_for_messages, processor_type::intel, bytes.size(), {}};
+  return read_recording(src, [&](const data_layout& d, Eigen::MatrixXd& xyz, recording& rec) {
+    decode_frames(src, d.offset, 0, d.frames, d, xyz, rec);
+  });
 }
 
 recording read(const std::filesystem::path& path) {
@@ -738,12 +825,38 @@ recording read(const std::filesystem::path& path) {
   const std::streamoff size = in.tellg();
   if (size < 0)
     throw std::filesystem::filesystem_error("cannot read C3D file", path, std::make_error_code(std::errc::io_error));
-  std::vector<std::byte> bytes(static_cast<std::size_t>(size));
-  in.seekg(0);
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
-  if (!in)
-    throw std::filesystem::filesystem_error("cannot read C3D file", path, std::make_error_code(std::errc::io_error));
-  return read(bytes, path.string());
+  const std::string name = path.string();
+  auto read_at = [&](std::uint64_t offset, std::byte* out, std::uint64_t count) {
+    in.seekg(static_cast<std::streamoff>(offset));
+    in.read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(count));
+    if (!in)
+      throw std::filesystem::filesystem_error("cannot read C3D file", path, std::make_error_code(std::errc::io_error));
+  };
+  // The header and parameters are loaded as the parser asks for them (64 KiB at least at a
+  // time); the data section is then decoded in chunks of about 4 MiB, so the file's bytes are
+  // never all in memory beside the decoded data.
+  std::vector<std::byte> head;
+  byte_source src{{}, name, processor_type::intel, static_cast<std::uint64_t>(size), {}};
+  src.load_to = [&](std::uint64_t end) {
+    const std::uint64_t want = std::min<std::uint64_t>(src.file_size, std::max<std::uint64_t>({end, 2 * head.size(), 65536}));
+    const std::size_t have = head.size();
+    head.resize(static_cast<std::size_t>(want));
+    read_at(have, head.data() + have, want - have);
+    return std::span<const std::byte>(head);
+  };
+  return read_recording(src, [&](const data_layout& d, Eigen::MatrixXd& xyz, recording& rec) {
+    if (d.frame_bytes == 0) return;
+    constexpr std::uint64_t chunk_bytes = 4u << 20;
+    const auto chunk_frames = static_cast<Eigen::Index>(std::max<std::uint64_t>(1, chunk_bytes / d.frame_bytes));
+    std::vector<std::byte> chunk;
+    for (Eigen::Index f = 0; f < d.frames; f += chunk_frames) {
+      const Eigen::Index n = std::min(chunk_frames, d.frames - f);
+      chunk.resize(static_cast<std::size_t>(std::uint64_t(n) * d.frame_bytes));
+      read_at(d.offset + std::uint64_t(f) * d.frame_bytes, chunk.data(), chunk.size());
+      const byte_source part{chunk, name, src.processor, chunk.size(), {}};
+      decode_frames(part, 0, f, n, d, xyz, rec);
+    }
+  });
 }
 
 // --- write -----------------------------------------------------------------------------------
@@ -1012,7 +1125,9 @@ std::vector<std::byte> write(const recording& rec) {
   parameter_bytes = encode_parameters(set); // same size: only a value changed
 
   const std::uint64_t frame_words = 4 * std::uint64_t(markers) + std::uint64_t(channels * per_frame);
-  const std::uint64_t data_bytes = std::uint64_t(frames) * frame_words * 4;
+  // A frame without points or analog is written as one zero byte: the reader accepts no more
+  // frames than the bytes after the data start.
+  const std::uint64_t data_bytes = std::uint64_t(frames) * std::max<std::uint64_t>(frame_words * 4, 1);
   const std::uint64_t total = ((data_start - 1) * block_bytes + data_bytes + block_bytes - 1) / block_bytes * block_bytes;
   byte_sink out;
   out.bytes.assign(static_cast<std::size_t>(total), std::byte{0});

@@ -79,7 +79,8 @@ struct parameter {
   std::size_t element_count() const noexcept;
 
   /// Character data as strings: one per column of the first dimension (LABELS: one per point),
-  /// trailing blanks and NULs removed. Non-character data gives an empty vector.
+  /// trailing blanks and NULs removed. Non-character data gives an empty vector. A string
+  /// length of 0 (dimensions {0, n, ...}) gives n·... empty strings, at most 65 535.
   std::vector<std::string> as_strings() const;
   /// All character data as one string, trailing blanks and NULs removed.
   std::string as_string() const;
@@ -168,12 +169,15 @@ struct recording {
 };
 
 /// Reads a C3D file. Throws `format_error` for malformed content and
-/// `std::filesystem::filesystem_error` when the file cannot be opened.
+/// `std::filesystem::filesystem_error` when the file cannot be opened or read. The same checks
+/// and results as `read(span)`, but the data section is read from the file in chunks of about
+/// 4 MiB, so the file's bytes are never all in memory beside the decoded recording.
 recording read(const std::filesystem::path& path);
 
 /// Reads C3D content from memory; `name_for_messages` names it in errors and warnings.
-/// Never reads outside `bytes`; every count is checked against the bytes that remain before
-/// anything is allocated. O(file size).
+/// Never reads outside `bytes`; every count (parameter elements, frames × points, labels) is
+/// checked against the bytes that remain before anything is allocated, and a frame without
+/// points or analog counts as one byte. O(file size · log).
 recording read(std::span<const std::byte> bytes, std::string_view name_for_messages);
 
 /// Encodes `rec` as an Intel floating-point C3D file (see docs/reference/c3d.md for what is
