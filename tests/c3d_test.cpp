@@ -785,7 +785,7 @@ TEST_CASE("c3d: repeated and empty labels are renamed as before (R_ASIS_2, POINT
 
 TEST_CASE("c3d: 65 535 LABELSn parts of one label each are joined in order, in O(n)") {
   std::vector<std::string> labels;
-  for (int i = 0; i < 65535; ++i) labels.push_back("M" + std::to_string(i));
+  for (int i = 0; i < 65535; ++i) labels.push_back(std::string(1, 'M').append(std::to_string(i))); // not "M" + ...: GCC 12 -Wrestrict false positive
   const auto rec = c3d::read(labels_file(labels, 1), "parts.c3d");
   CHECK(rec.labels == labels);
   CHECK(rec.points.marker_names() == labels);
