@@ -9,6 +9,7 @@
 #include <gapless/splice.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -492,4 +493,147 @@ TEST_CASE("find_sign_boundaries: one sweep up and down, with no stillness at the
   // Lifted ≥ 0.3 of 400 mm: sin² ≥ 0.3, s ∈ [0.185, 0.815], rows 68 … 131.
   CHECK(std::abs(b.begin - 69) <= 2);
   CHECK(std::abs(b.end - 132) <= 2);
+}
+
+TEST_CASE("duration models: no wrap-around on a long travel, no duration for a travel that is not a distance") {
+  const splice::duration::distance_rate thesis;
+  constexpr index_type most = std::numeric_limits<index_type>::max();
+  // 10^20 mm is ~1.5·10^19 frames: past what index_type holds, so it saturates (it wrapped to 1).
+  CHECK(thesis.frames({1e20, 100}) == most);
+  CHECK(thesis.frames({1e300, 100}) == most);
+  CHECK(thesis.frames({1e6, 100}) == 150000);
+  const splice::duration::fitts steep{0.1, 1e18, 1, 1};
+  CHECK(steep.frames({1000, 100}) == most);
+  for (double travel : {std::nan(""), std::numeric_limits<double>::infinity(), -5.0}) {
+    CHECK_THROWS_WITH_AS(thesis.frames({travel, 100}), doctest::Contains("expected a finite distance >= 0"),
+                         invalid_argument);
+    CHECK_THROWS_WITH_AS(steep.frames({travel, 100}), doctest::Contains("duration::fitts"), invalid_argument);
+  }
+}
+
+namespace {
+
+/// A policy that counts its calls and makes straight lines: for checks made before any frame.
+struct counted_policy {
+  static constexpr const char* name = "counted";
+  int* calls = nullptr;
+  template <std::floating_point Real>
+  typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {
+    ++*calls;
+    return splice::interpolated<interp::linear<double>>{}.transition(a, b, frames);
+  }
+};
+
+} // namespace
+
+TEST_CASE("concatenate: a transition longer than max_transition_seconds is refused before any frame is made") {
+  const auto take = synthetic_take<double>(20, 40);
+  auto far = take;
+  far.data().array() += 1e6; // a kilometre away: 150 000 frames by the thesis's rule
+  const std::vector<sign<double>> signs{splice::whole_take(take), splice::whole_take(take), splice::whole_take(far)};
+  splice::concatenate_options o;
+  o.align = false;
+  int calls = 0;
+  CHECK_THROWS_WITH_AS(splice::concatenate(signs, counted_policy{&calls}, splice::duration::distance_rate{}, o),
+                       doctest::Contains("junction 2: the hands travel 1732050.8 mm and the duration model asks for "
+                                         "259808 frames (2598.08 s at 100.000 Hz); the longest transition is 3.00 s "
+                                         "(300 frames, max_transition_seconds)"),
+                       invalid_argument);
+  CHECK(calls == 0); // junction 1 was fine, and still nothing was made
+  // --frames 100000000 of the CLI: refused, not an allocation of 10^8 frames.
+  CHECK_THROWS_WITH_AS(splice::concatenate(signs, counted_policy{&calls}, splice::duration::fixed{100000000}, o),
+                       doctest::Contains("asks for 100000000 frames"), invalid_argument);
+  // A travel past what index_type counts: refused too, never wrapped to a short transition.
+  auto farther = take;
+  farther.data().array() += 1e20;
+  const std::vector<sign<double>> wrapped{splice::whole_take(take), splice::whole_take(farther)};
+  CHECK_THROWS_WITH_AS(splice::concatenate(wrapped, counted_policy{&calls}, splice::duration::distance_rate{}, o),
+                       doctest::Contains("asks for 9223372036854775807 frames"), invalid_argument);
+  CHECK(calls == 0);
+  // A travel that overflows to infinity (coordinates near the largest double) is refused.
+  auto low = take, high = take;
+  low.data()(low.frames() - 1, 3 * 6) = -1.7e308;
+  high.data()(0, 3 * 6) = 1.7e308;
+  const std::vector<sign<double>> endless{splice::whole_take(low), splice::whole_take(high)};
+  CHECK_THROWS_WITH_AS(splice::concatenate(endless, counted_policy{&calls}, splice::duration::distance_rate{}, o),
+                       doctest::Contains("junction 1: RHAND travels inf mm; expected a finite distance"), invalid_argument);
+  // Exactly the longest is fine; a longer maximum lets it through.
+  CHECK(splice::concatenate(signs, counted_policy{&calls}, splice::duration::fixed{300}, o).clip.frames() ==
+        3 * take.frames() + 600);
+  o.max_transition_seconds = 0.5;
+  CHECK_THROWS_WITH_AS(splice::concatenate(signs, counted_policy{&calls}, splice::duration::fixed{51}, o),
+                       doctest::Contains("the longest transition is 0.50 s (50 frames"), invalid_argument);
+  o.max_transition_seconds = std::nan("");
+  CHECK_THROWS_WITH_AS(splice::concatenate(signs, counted_policy{&calls}, splice::duration::fixed{5}, o),
+                       doctest::Contains("max_transition_seconds = nan"), invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("concatenate: no policy leaves a hole where a marker is valid at both ends", Real, float, double) {
+  // Two signs of 2 frames: marker A valid throughout, B only at the junction's two ends, C
+  // missing at a's end. Too little context for motion matching, minimum jerk, the quintic
+  // spline and the validation of `automatic`.
+  auto make = [](double x0) {
+    clip<Real> c({"A", "B", "C"}, 2, time_base{100.0, 1});
+    for (index_type r = 0; r < 2; ++r)
+      for (index_type m = 0; m < 3; ++m)
+        c.set_position(r, m, Eigen::Vector3d(x0 + 10 * double(r), 100 * double(m), 1000).cast<Real>());
+    return c;
+  };
+  auto a = make(0), b = make(300);
+  a.set_position(0, 1, Eigen::Vector3d::Constant(std::nan("")).cast<Real>());
+  b.set_position(1, 1, Eigen::Vector3d::Constant(std::nan("")).cast<Real>());
+  a.set_position(1, 2, Eigen::Vector3d::Constant(std::nan("")).cast<Real>());
+  const std::vector<sign<Real>> signs{splice::whole_take(a), splice::whole_take(b)};
+  splice::concatenate_options o;
+  o.align = false;
+  constexpr index_type n = 20;
+  int fell_back = 0;
+  auto check_policy = [&](const auto& policy) {
+    CAPTURE(std::string(policy.name));
+    const auto own = policy.transition(signs[0], signs[1], n);
+    const bool hole = !own.leftCols(6).array().isFinite().all();
+    const auto s = splice::concatenate(signs, policy, splice::duration::fixed{n}, o);
+    const auto made = s.clip.data().middleRows(2, n);
+    CHECK(made.leftCols(6).array().isFinite().all());
+    std::string notes;
+    for (const auto& note : s.notes) notes += note + '\n';
+    CAPTURE(notes);
+    CHECK((notes.find("made by minimum jerk instead") != std::string::npos) == hole);
+    // C, missing at a's end, is made only where the policy makes it from context, and the
+    // note says when it is left as a gap.
+    const bool gap = !made.middleCols(6, 3).array().isFinite().all();
+    CHECK(gap == !own.middleCols(6, 3).array().isFinite().all());
+    CHECK((notes.find("junction 1: C left as gaps (1 marker missing at the end of sign 1 or the start of sign 2)") !=
+           std::string::npos) == gap);
+    if (hole) {
+      ++fell_back;
+      // B has one valid frame at each end: the straight path, rest to rest.
+      CHECK(notes.find("on the straight path rest to rest") != std::string::npos);
+      const Eigen::Vector3d p0(10, 100, 1000), p1(300, 100, 1000);
+      for (index_type i = 0; i < n; ++i)
+        CHECK(double((made.row(i).segment(3, 3).transpose().template cast<double>() -
+                      (p0 + (p1 - p0) * splice::detail::fade_weight(i, n)))
+                         .norm()) < tolerance<Real>() * 1000);
+      auto strict = o;
+      strict.when_unmade = splice::concatenate_options::unmade_rule::fail;
+      const std::string refusal = "junction 1: " + std::string(policy.name) + " made no transition for";
+      CHECK_THROWS_WITH_AS(splice::concatenate(signs, policy, splice::duration::fixed{n}, strict),
+                           doctest::Contains(refusal.c_str()), invalid_argument);
+    }
+  };
+  check_policy(splice::interpolated<interp::linear<double>>{});
+  check_policy(splice::interpolated<interp::pchip<double>>{});
+  check_policy(splice::interpolated<interp::cubic_spline<double>>{});
+  check_policy(splice::interpolated<interp::akima<double>>{});
+  check_policy(splice::interpolated<interp::makima<double>>{});
+  check_policy(splice::interpolated<interp::catmull_rom<double>>{});
+  check_policy(splice::interpolated<interp::quintic_spline<double>>{});
+  check_policy(splice::arched<>{});
+  check_policy(splice::minimum_jerk{});
+  check_policy(splice::minimum_jerk{.via_arch_ratio = 0.1});
+  check_policy(splice::cross_fade{});
+  check_policy(splice::motion_matched{});
+  check_policy(splice::automatic{});
+  check_policy(splice::rigid_projected<splice::motion_matched>{});
+  CHECK(fell_back >= 3); // motion matching, minimum jerk, the quintic spline at least
 }

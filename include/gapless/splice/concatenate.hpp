@@ -32,6 +32,14 @@ struct concatenate_options {
   /// of one hand), moves at its own pace and does not set the duration — unless every hand
   /// rests. 0: every hand counts.
   double resting_lift_mm = 50;
+  /// The longest transition (s) a duration model may ask for; a longer one is refused before
+  /// any frame is made, naming the junction, the travel and the duration asked for. The
+  /// thesis's rule (30 frames per 200 mm at 100 Hz) gives 1.5 s for a metre of hand travel,
+  /// about the most a hand crosses between two signs; 3 s is twice that (reference page).
+  double max_transition_seconds = 3;
+  /// A transition the policy leaves unmade (NaN) for a marker valid at both ends of the
+  /// junction is made by minimum jerk instead (`fall_back`, with a note), or refused (`fail`).
+  enum class unmade_rule { fall_back, fail } when_unmade = unmade_rule::fall_back;
 };
 
 enum class part_kind { sign, transition };
@@ -75,6 +83,40 @@ bool rests_at(const sign<Real>& s, index_type row, index_type m, const concatena
   return double(heights(row) - lowest) < o.resting_lift_mm;
 }
 
+/// Remakes, in `made` (the frames × 3·markers transition from a to b), every marker in
+/// `markers` by `minimum_jerk` (derivatives over 9 sign rows), or where that cannot (fewer than
+/// 3 valid rows at an end) by the straight path from a's last sign row to b's first with the
+/// minimum-jerk profile 10s³ − 15s⁴ + 6s⁵ (rest to rest). Each marker must be valid at both
+/// ends. Returns how many took the straight path.
+template <std::floating_point Real>
+std::size_t make_unmade(typename clip<Real>::matrix& made, const sign<Real>& a, const sign<Real>& b,
+                        const std::vector<index_type>& markers) {
+  const index_type frames = made.rows();
+  const auto jerk = minimum_jerk{}.transition(a, b, frames);
+  std::size_t straight = 0;
+  for (index_type m : markers) {
+    const auto block = jerk.middleCols(3 * m, 3);
+    if (block.array().isFinite().all()) {
+      made.middleCols(3 * m, 3) = block;
+      continue;
+    }
+    ++straight;
+    const auto [p0, p1] = junction_ends(a, b, m);
+    for (index_type i = 0; i < frames; ++i)
+      made.block(i, 3 * m, 1, 3) = (p0 + (p1 - p0) * fade_weight(i, frames)).transpose().template cast<Real>();
+  }
+  return straight;
+}
+
+inline std::string name_list(const std::vector<std::string>& names, const std::vector<index_type>& markers,
+                             std::size_t shown = 6) {
+  std::string out;
+  for (std::size_t i = 0; i < markers.size() && i < shown; ++i)
+    out += (i ? ", " : "") + names[static_cast<std::size_t>(markers[i])];
+  if (markers.size() > shown) out += ", … (" + std::to_string(markers.size()) + " in all)";
+  return out;
+}
+
 } // namespace detail
 
 /// The signs in order, each (when `options.align`) carried onto the previous one, with the
@@ -83,7 +125,11 @@ bool rests_at(const sign<Real>& s, index_type row, index_type m, const concatena
 /// dropped). The output's rate is the signs' rate, its first frame 1. With `align` off and
 /// whole takes (`whole_take`) the output is exactly the first take's frames, the transition
 /// frames, the second take's frames, and so on.
-/// Throws on no signs, an empty sign, different rates, or a missing marker (named).
+/// A transition never leaves a hole: a marker valid at a's last sign row and b's first that the
+/// policy leaves NaN in any transition frame is made by minimum jerk (`make_unmade`), and the
+/// junction's note says so (or, with `when_unmade = fail`, that is an error naming the markers).
+/// Throws on no signs, an empty sign, different rates, a missing marker (named), or a duration
+/// longer than `max_transition_seconds` (checked for every junction before any frame is made).
 template <std::floating_point Real, class Transition, duration_model Duration>
   requires transition_policy<Transition, Real>
 sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& transition, const Duration& duration,
@@ -111,6 +157,14 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     ready.push_back(i > 0 && o.align ? aligned(ready.back(), same, o.alignment) : std::move(same));
   }
   const auto hands = hand_markers(ready[0].take, o.hands);
+  const double rate = ready[0].take.rate();
+  expects(std::isfinite(o.max_transition_seconds) && o.max_transition_seconds > 0, [&] {
+    return "concatenate: max_transition_seconds = " + std::to_string(o.max_transition_seconds) +
+           "; expected a finite number of seconds > 0";
+  });
+  const double longest_frames = std::floor(o.max_transition_seconds * rate);
+  const index_type max_frames = longest_frames >= 4611686018427387904.0 ? std::numeric_limits<index_type>::max()
+                                                                        : static_cast<index_type>(longest_frames);
 
   std::vector<index_type> gaps(ready.size(), 0);
   std::vector<std::string> notes;
@@ -121,8 +175,12 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     std::string resting;
     for (index_type m : hands) {
       const auto [p0, p1] = detail::junction_ends(ready[i - 1], ready[i], m);
+      if (!p0.allFinite() || !p1.allFinite()) continue;
       const double d = (p1 - p0).norm();
-      if (!std::isfinite(d)) continue;
+      expects(std::isfinite(d), [&] {
+        return "concatenate: junction " + std::to_string(i) + ": " + names[static_cast<std::size_t>(m)] +
+               " travels " + std::to_string(d) + " mm; expected a finite distance (coordinates near the largest double?)";
+      });
       seen = true;
       if (detail::rests_at(ready[i - 1], ready[i - 1].end - 1, m, o) || detail::rests_at(ready[i], ready[i].begin, m, o)) {
         resting += (resting.empty() ? "" : ", ") + names[static_cast<std::size_t>(m)];
@@ -134,8 +192,15 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     }
     const bool all_rest = seen && !counted;
     if (all_rest) travel = resting_travel;
-    const index_type n = duration.frames(junction{travel, ready[0].take.rate()});
+    const index_type n = duration.frames(junction{travel, rate});
     expects(n >= 0, [&] { return "concatenate: the duration model gave " + std::to_string(n) + " frames"; });
+    expects(n <= max_frames, [&] {
+      return "concatenate: junction " + std::to_string(i) + ": the hands travel " + detail::fixed(travel) +
+             " mm and the duration model asks for " + std::to_string(n) + " frames (" +
+             detail::fixed(double(n) / rate, 2) + " s at " + detail::fixed(rate, 3) + " Hz); the longest transition is " +
+             detail::fixed(o.max_transition_seconds, 2) + " s (" + std::to_string(max_frames) +
+             " frames, max_transition_seconds)";
+    });
     gaps[i] = n;
     total += n + ready[i].frames();
     notes.push_back("junction " + std::to_string(i) + ": " +
@@ -152,13 +217,35 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     if (i > 0) {
       const index_type n = gaps[i];
       if (n > 0) {
-        const auto made = transition.transition(ready[i - 1], ready[i], n);
+        auto made = transition.transition(ready[i - 1], ready[i], n);
+        std::vector<index_type> unmade, missing;
+        for (index_type m = 0; m < static_cast<index_type>(names.size()); ++m) {
+          const auto [p0, p1] = detail::junction_ends(ready[i - 1], ready[i], m);
+          if (made.middleCols(3 * m, 3).array().isFinite().all()) continue;
+          (p0.allFinite() && p1.allFinite() ? unmade : missing).push_back(m);
+        }
+        const std::string junction_text = "junction " + std::to_string(i) + ": ";
+        if (!unmade.empty()) {
+          expects(o.when_unmade == concatenate_options::unmade_rule::fall_back, [&] {
+            return "concatenate: " + junction_text + Transition::name + " made no transition for " +
+                   std::to_string(unmade.size()) + " markers valid at both ends (" + detail::name_list(names, unmade) +
+                   "): too little valid movement around the junction for it";
+          });
+          const std::size_t straight = detail::make_unmade(made, ready[i - 1], ready[i], unmade);
+          out.notes.push_back(junction_text + Transition::name + " could not make " + std::to_string(unmade.size()) +
+                              " markers valid at both ends (" + detail::name_list(names, unmade) +
+                              "): made by minimum jerk instead" +
+                              (straight ? " (" + std::to_string(straight) +
+                                              " of them, with fewer than 3 valid frames at an end, on the straight "
+                                              "path rest to rest)"
+                                        : std::string()));
+        }
+        if (!missing.empty())
+          out.notes.push_back(junction_text + detail::name_list(names, missing) + " left as gaps (" +
+                              std::to_string(missing.size()) + (missing.size() == 1 ? " marker" : " markers") +
+                              " missing at the end of sign " + std::to_string(i) + " or the start of sign " +
+                              std::to_string(i + 1) + ")");
         out.clip.data().middleRows(row, n) = made;
-        index_type unmade = 0;
-        for (index_type c = 0; c < made.cols(); c += 3) unmade += std::isnan(made(0, c)) ? 1 : 0;
-        if (unmade)
-          out.notes.push_back("junction " + std::to_string(i) + ": " + std::to_string(unmade) +
-                              " markers left as gaps (too few valid context samples)");
       }
       out.parts.push_back({part_kind::transition, i - 1, row, row + n});
       out.sources.insert(out.sources.end(), static_cast<std::size_t>(n), frame_source{});

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,32 @@ concept duration_model = std::copyable<D> && requires(const D& d, const junction
   { d.frames(j) } -> std::convertible_to<index_type>;
 };
 
+namespace detail {
+
+/// The frame count `f` (a model's real-valued result) rounded, at least `minimum`, without
+/// overflow: a count beyond what `index_type` holds saturates at its maximum (which the
+/// caller's maximum transition then refuses). Throws naming `model` and the junction's travel
+/// when the travel is not a finite distance ≥ 0 or `f` is NaN.
+inline index_type checked_frames(double f, index_type minimum, const junction& j, const char* model) {
+  gapless::detail::expects(std::isfinite(j.distance_mm) && j.distance_mm >= 0 && std::isfinite(j.rate_hz) && j.rate_hz > 0,
+                           [&] {
+                             return std::string("duration::") + model + ": a hand travel of " +
+                                    std::to_string(j.distance_mm) + " mm at " + std::to_string(j.rate_hz) +
+                                    " Hz; expected a finite distance >= 0 and a finite rate > 0";
+                           });
+  gapless::detail::expects(!std::isnan(f), [&] {
+    return std::string("duration::") + model + ": no duration for a travel of " + std::to_string(j.distance_mm) +
+           " mm (the model's parameters give NaN)";
+  });
+  // 2^62 is exactly representable, below the largest index_type, and far beyond any clip.
+  constexpr double largest = 4611686018427387904.0;
+  const index_type n = f >= largest ? std::numeric_limits<index_type>::max()
+                                    : static_cast<index_type>(std::llround(std::max(f, -1.0)));
+  return std::max(minimum, n);
+}
+
+} // namespace detail
+
 namespace duration {
 
 /// Always `count` frames.
@@ -38,30 +65,32 @@ struct fixed {
 
 /// The thesis's rule (ch. 3.3): `frames_per_distance` frames per `distance_mm` of hand travel
 /// at `reference_rate_hz` (30 frames per 200 mm at 100 Hz), scaled to the clip's rate; at
-/// least `minimum` frames.
+/// least `minimum` frames. A count too large for `index_type` saturates at its maximum (no
+/// wrap-around); a travel that is NaN, infinite or negative throws.
 struct distance_rate {
   double frames_per_distance = 30;
   double distance_mm = 200;
   double reference_rate_hz = 100;
   index_type minimum = 1;
-  index_type frames(const junction& j) const noexcept {
+  index_type frames(const junction& j) const {
     const double f = frames_per_distance * j.distance_mm / distance_mm * j.rate_hz / reference_rate_hz;
-    return std::max(minimum, static_cast<index_type>(std::lround(f)));
+    return detail::checked_frames(f, minimum, j, "distance_rate");
   }
 };
 
 /// A Fitts-like law (Fitts 1954; its "Shannon" form, MacKenzie 1992): the movement takes
 /// T = a + b·log2(1 + D/c) seconds for a travel of D mm, so duration grows less than linearly
 /// with distance. The movement from a's last sign row to b's first spans frames + 1 frame
-/// intervals, so frames = round(T × rate) − 1, at least `minimum`. `fit_fitts` learns a, b, c.
+/// intervals, so frames = round(T × rate) − 1, at least `minimum` (saturating, and throwing on
+/// a travel that is not finite and ≥ 0, as `distance_rate`). `fit_fitts` learns a, b, c.
 struct fitts {
   double a_s = 0.1;
   double b_s = 0.1;
   double c_mm = 100;
   index_type minimum = 1;
   double seconds(double distance_mm) const noexcept { return a_s + b_s * std::log2(1 + distance_mm / c_mm); }
-  index_type frames(const junction& j) const noexcept {
-    return std::max(minimum, static_cast<index_type>(std::lround(seconds(j.distance_mm) * j.rate_hz)) - 1);
+  index_type frames(const junction& j) const {
+    return detail::checked_frames(seconds(j.distance_mm) * j.rate_hz - 1, minimum, j, "fitts");
   }
 };
 
