@@ -637,3 +637,52 @@ TEST_CASE_TEMPLATE("concatenate: no policy leaves a hole where a marker is valid
   check_policy(splice::rigid_projected<splice::motion_matched>{});
   CHECK(fell_back >= 3); // motion matching, minimum jerk, the quintic spline at least
 }
+
+TEST_CASE("hand guesses: among markers with data, said how, refused when they are not hands") {
+  const auto take = synthetic_take<double>();
+  const auto named = splice::guess_hands(take);
+  CHECK(named.rule == splice::hands_rule::by_name);
+  CHECK(named.describe(take) == "LHAND, RHAND (by name)");
+  CHECK(splice::guess_hands(take, {"RFIN"}).describe(take) == "RFIN (given)");
+  // Hand markers without data are not chosen: the wrists are.
+  auto lost = take;
+  lost.rename_marker(3, "LWRA");
+  lost.rename_marker(4, "RWRA");
+  for (index_type r = 0; r < lost.frames(); ++r)
+    for (index_type m : {5, 6}) lost.set_position(r, m, Eigen::Vector3d::Constant(std::nan("")));
+  CHECK(splice::hand_markers(lost) == std::vector<index_type>{3, 4});
+  // By movement: said so; refused when the movers are named like head or leg markers.
+  auto anonymous = take;
+  for (index_type m = 0; m < take.markers(); ++m) anonymous.rename_marker(m, "M" + std::to_string(m));
+  const auto moved = splice::guess_hands(anonymous);
+  CHECK(moved.refused.empty());
+  CHECK(moved.describe(anonymous) == "M6, M7 (by movement: the 2 markers with the longest path)");
+  auto walking = anonymous;
+  walking.rename_marker(6, "RFHD");
+  walking.rename_marker(7, "LTH2");
+  const auto head = splice::guess_hands(walking);
+  CHECK(head.refused.find("RFHD is named like a head marker; LTH2 is named like a leg marker") != std::string::npos);
+  CHECK_THROWS_WITH_AS(splice::hand_markers(walking), doctest::Contains("name the hand markers"), invalid_argument);
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(walking), doctest::Contains("RFHD is named like a head marker"),
+                       invalid_argument);
+  auto named_hands = [](std::vector<std::string> hands) {
+    splice::boundary_options o;
+    o.hands = std::move(hands);
+    return o;
+  };
+  CHECK(splice::find_sign_boundaries(walking, named_hands({"RFHD"})).hands == std::vector<std::string>{"RFHD"});
+  // … and when a mover is the highest marker of the body (the head, whatever its name).
+  auto high = anonymous;
+  for (index_type r = 0; r < high.frames(); ++r) high.data()(r, 3 * 7 + 2) += 1000;
+  CHECK(splice::guess_hands(high).refused.find("M7 is among the highest markers of the body") != std::string::npos);
+  // A take of gaps only has no hands; nor does one whose named hands have no valid frame.
+  auto empty = take;
+  empty.data().setConstant(std::nan(""));
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(empty), doctest::Contains("has two valid frames"),
+                       invalid_argument);
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(empty, named_hands({"RHAND"})),
+                       doctest::Contains("the hands (RHAND (given)) have no two consecutive valid frames"),
+                       invalid_argument);
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(lost, named_hands({"LHAND", "RHAND"})),
+                       doctest::Contains("no two consecutive valid frames"), invalid_argument);
+}

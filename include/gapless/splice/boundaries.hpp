@@ -70,6 +70,7 @@ struct sign_boundaries {
   index_type movement_begin = 0, movement_end = 0; ///< the hands leave rest / are still again
   double rest_height_mm = 0, peak_lift_mm = 0, peak_speed_mm_s = 0;
   std::vector<std::string> hands;
+  hands_rule hands_chosen = hands_rule::given; ///< how `hands` were chosen (`guess_hands`)
   std::vector<std::string> notes; ///< one line per decision, with frame numbers
 };
 
@@ -92,7 +93,9 @@ inline index_type walk_to_minimum(const std::vector<double>& s, index_type from,
 /// The boundaries of the sign in `take` (see `boundary_rule`). Every threshold is relative
 /// to the take itself, so a slow and a fast signer are cut alike. A take without movement
 /// above the thresholds comes back whole, with a note saying so. O(frames × hands).
-/// Throws on a manual range outside the take, or hand names the take lacks.
+/// Throws on a manual range outside the take, hand names the take lacks, a guess of hands
+/// that `guess_hands` refuses (a take of only gaps among them), or (without a manual range)
+/// hands that have no two consecutive valid frames to measure a speed from.
 template <std::floating_point Real>
 sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_options& o = {}) {
   using gapless::detail::expects;
@@ -101,8 +104,13 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
   expects(n >= 2, [&] { return "find_sign_boundaries: the take has " + std::to_string(n) + " frames; need at least 2"; });
   expects(o.vertical_axis >= 0 && o.vertical_axis <= 2,
           [&] { return "find_sign_boundaries: vertical_axis " + std::to_string(o.vertical_axis) + " is not 0, 1 or 2"; });
-  const auto hands = hand_markers(take, o.hands);
+  const auto choice = guess_hands(take, o.hands, o.vertical_axis);
+  expects(choice.refused.empty(), [&] {
+    return "find_sign_boundaries: " + choice.refused + "; name the hand markers (the hands option)";
+  });
+  const auto& hands = choice.markers;
   for (index_type m : hands) out.hands.push_back(take.marker_name(m));
+  out.hands_chosen = choice.rule;
   out.begin = out.movement_begin = 0;
   out.end = out.movement_end = n;
   if (o.manual) {
@@ -121,8 +129,13 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
   const std::vector<double> s = hand_speed(take, hands, o.smoothing_s);
   const std::vector<double> h = hand_height(take, hands, o.vertical_axis);
   double peak = 0;
+  bool measured = false;
   for (double v : s)
-    if (std::isfinite(v)) peak = std::max(peak, v);
+    if (std::isfinite(v)) peak = std::max(peak, v), measured = true;
+  expects(measured, [&] {
+    return "find_sign_boundaries: the hands (" + choice.describe(take) + ") have no two consecutive valid frames in the take's " +
+           std::to_string(n) + " frames: no speed to find the sign by (fill the gaps first, name other hands, or give the range)";
+  });
   out.peak_speed_mm_s = peak;
   const double high = std::max(o.start_fraction * peak, o.min_speed_mm_s);
   const double low = std::max(o.stop_fraction * peak, 0.5 * o.min_speed_mm_s);

@@ -156,7 +156,7 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     sign<Real> same{s.take.marker_names() == names ? s.take : s.take.select_markers(names), s.begin, s.end};
     ready.push_back(i > 0 && o.align ? aligned(ready.back(), same, o.alignment) : std::move(same));
   }
-  const auto hands = hand_markers(ready[0].take, o.hands);
+  const auto hands = hand_markers(ready[0].take, o.hands, o.alignment.vertical_axis);
   const double rate = ready[0].take.rate();
   expects(std::isfinite(o.max_transition_seconds) && o.max_transition_seconds > 0, [&] {
     return "concatenate: max_transition_seconds = " + std::to_string(o.max_transition_seconds) +
