@@ -14,6 +14,7 @@
 
 #include "cli.hpp"
 #include "methods.hpp"
+#include "segment.hpp"
 
 namespace gapless::cli {
 
@@ -75,12 +76,22 @@ void add_compare(CLI::App& app) {
     metrics::compare_options co;
     co.dtw_band = o->band;
     co.speed_markers = split_names(o->speed_markers);
-    if (co.speed_markers.empty())
-      for (index_type m : splice::hand_markers(natural))
+    std::string speed_rule = "given";
+    if (co.speed_markers.empty()) {
+      const auto choice = splice::guess_hands(natural);
+      if (!choice.refused.empty())
+        throw usage_error(o->natural + ": " + choice.refused + "; name the speed markers with --speed-markers");
+      speed_rule = "hands of the natural take, " + hands_rule_name(choice.rule);
+      for (index_type m : choice.markers)
         if (spliced.find_marker(natural.marker_name(m))) co.speed_markers.push_back(natural.marker_name(m));
+      if (co.speed_markers.empty())
+        throw usage_error("the natural take's hands (" + choice.describe(natural) + ") are not in " + o->spliced +
+                          "; name the speed markers with --speed-markers");
+    }
     const auto r = metrics::compare(spliced, natural, co);
     if (o->json) {
       auto j = to_json(r);
+      j["speed_markers_rule"] = speed_rule;
       j["spliced"] = o->spliced;
       j["natural"] = o->natural;
       std::cout << j.dump(2) << '\n';
@@ -97,15 +108,15 @@ void add_compare(CLI::App& app) {
               << std::left << std::setw(22) << "" << std::right << std::setw(12) << "spliced" << std::setw(12)
               << "natural" << '\n';
     row("duration", r.duration_spliced_s, r.duration_natural_s, "s");
-    row("peak hand speed", r.peak_speed_spliced, r.peak_speed_natural, "mm/s");
+    row("peak speed", r.peak_speed_spliced, r.peak_speed_natural, "mm/s (of the speed markers)");
     std::cout << std::setprecision(3);
     row("SPARC", r.sparc_spliced, r.sparc_natural, "(closer to 0 is smoother)");
     row("LDLJ", r.ldlj_spliced, r.ldlj_natural, "(closer to 0 is smoother)");
     std::cout << std::setprecision(2) << "\nduration error " << r.duration_error_s << " s; peak-speed ratio "
               << r.peak_speed_ratio << "; rigidity drift " << r.rigidity_drift_mm << " mm over "
-              << r.rigid_pairs_used.size() << " rigid pairs\nspeed markers:";
+              << r.rigid_pairs_used.size() << " rigid pairs\nspeed markers (peak speed, SPARC, LDLJ):";
     for (const auto& m : r.speed_markers_used) std::cout << ' ' << m;
-    std::cout << '\n';
+    std::cout << " (" << speed_rule << ")\n";
     if (!r.only_in_spliced.empty() || !r.only_in_natural.empty())
       std::cout << "markers only in the spliced take: " << r.only_in_spliced.size() << ", only in the natural take: "
                 << r.only_in_natural.size() << '\n';

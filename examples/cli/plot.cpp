@@ -70,13 +70,14 @@ index_type marker_in(const clip<double>& c, const std::string& file, const std::
   throw usage_error("no marker named \"" + name + "\" in " + file + "; markers: " + (known.empty() ? "none" : known));
 }
 
-/// The marker names to draw: `list`, else the first take's hand markers (splice::hand_markers:
-/// by name, else the two markers with the longest paths).
+/// The marker names to draw: `list`, else the first take's hand markers (splice::guess_hands:
+/// by name, else the two markers with the longest paths, drawn even when they are not hands).
 std::vector<std::string> chosen_markers(const take& first, const std::string& list) {
   auto names = split_names(list);
   if (!names.empty()) return names;
   if (first.points.markers() == 0) throw usage_error(first.file + " has no markers");
-  for (index_type m : splice::hand_markers(first.points)) names.push_back(first.points.marker_name(m));
+  for (index_type m : splice::guess_hands(first.points).markers) names.push_back(first.points.marker_name(m));
+  if (names.empty()) throw usage_error(first.file + " has no marker with two valid frames to draw; name some with --markers");
   return names;
 }
 

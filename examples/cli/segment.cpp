@@ -110,6 +110,10 @@ void add_boundary_options(CLI::App& sub, boundary_settings& s) {
       ->capture_default_str();
 }
 
+std::string hands_rule_name(splice::hands_rule r) {
+  return r == splice::hands_rule::given ? "given" : r == splice::hands_rule::by_name ? "by name" : "by movement";
+}
+
 nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boundaries& b) {
   return {{"first_frame", take.frame_number(b.begin)},
           {"last_frame", take.frame_number(b.end - 1)},
@@ -121,6 +125,7 @@ nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boun
           {"peak_lift_mm", b.peak_lift_mm},
           {"peak_speed_mm_s", b.peak_speed_mm_s},
           {"hands", b.hands},
+          {"hands_rule", hands_rule_name(b.hands_chosen)},
           {"notes", b.notes}};
 }
 
@@ -139,7 +144,10 @@ void add_segment(CLI::App& app) {
   sub->callback([o] {
     const auto rec = load(o->file);
     const auto& take = rec.points;
-    const auto b = splice::find_sign_boundaries(take, o->bounds.options(take));
+    const auto bo = o->bounds.options(take);
+    if (const auto choice = splice::guess_hands(take, bo.hands, bo.vertical_axis); !choice.refused.empty())
+      throw usage_error(o->file + ": " + choice.refused + "; name the hand markers with --hands");
+    const auto b = splice::find_sign_boundaries(take, bo);
     if (o->json) {
       auto j = boundaries_json(take, b);
       j["file"] = o->file;
@@ -154,7 +162,7 @@ void add_segment(CLI::App& app) {
               << take.frame_number(b.movement_end - 1) << '\n'
               << "hands:    ";
     for (std::size_t i = 0; i < b.hands.size(); ++i) std::cout << (i ? ", " : "") << b.hands[i];
-    std::cout << "\nwhy:\n";
+    std::cout << " (" << hands_rule_name(b.hands_chosen) << ")\nwhy:\n";
     for (const auto& n : b.notes) std::cout << "  " << n << '\n';
   });
 }

@@ -29,6 +29,9 @@ std::pair<index_type, index_type> rows_of_range(const std::string& range, const 
 /// Registers --rule, --hands, --space-fraction and --vertical on `sub`.
 void add_boundary_options(CLI::App& sub, boundary_settings& s);
 
+/// "given", "by name" or "by movement".
+std::string hands_rule_name(splice::hands_rule r);
+
 /// The boundaries as JSON, in the take's frame numbers and rows.
 nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boundaries& b);
 

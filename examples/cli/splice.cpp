@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// gapless splice [--method M] [--frames N | --duration fixed|distance|fitts] [--context K]
-//                [--arch R] [--no-trim] [--no-align] [--rotate] [--rigid] [--hands A,B]
-//                [--annotations FILE.json] A.c3d B.c3d [C.c3d ...] -o OUT.c3d
+// gapless splice [--method M] [--frames N | --duration fixed|distance|fitts] [--max-transition S]
+//                [--context K] [--arch R] [--no-trim] [--no-align] [--rotate] [--rigid] [--hands A,B]
+//                [--range FIRST:LAST ...] [--annotations FILE.json] A.c3d B.c3d [C.c3d ...] -o OUT.c3d
 // — signs recorded one by one into one sentence, with a transition between each pair.
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -35,15 +36,23 @@ std::vector<splice::movement> natural_movements(const std::vector<splice::sign<d
   return out;
 }
 
+/// The hands `concatenate` and the boundaries use in `take` (read from `file`), printed; a
+/// usage_error naming --hands when the guess makes no sense.
+void print_hands(const clip<double>& take, const std::string& file, const std::vector<std::string>& hands, int vertical) {
+  const auto choice = splice::guess_hands(take, hands, vertical);
+  if (!choice.refused.empty()) throw usage_error(file + ": " + choice.refused + "; name the hand markers with --hands");
+  std::cout << file << ": hands " << choice.describe(take) << '\n';
+}
+
 } // namespace
 
 void add_splice(CLI::App& app) {
   struct options {
-    std::vector<std::string> in;
+    std::vector<std::string> in, ranges;
     std::string out, method = "auto", duration = "distance", annotations;
     boundary_settings bounds;
     index_type frames = -1, context = 0;
-    double arch = 0.1;
+    double arch = 0.1, max_transition = splice::concatenate_options{}.max_transition_seconds;
     bool no_trim = false, no_align = false, rotate = false, rigid = false;
   };
   auto o = std::make_shared<options>();
@@ -60,13 +69,22 @@ void add_splice(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "distance", "fitts"}))
       ->capture_default_str()
       ->excludes(frames);
+  sub->add_option("--max-transition", o->max_transition,
+                  "Longest transition in seconds; a longer --frames or duration is refused before any work")
+      ->check(CLI::Range(0.001, 60.0))
+      ->capture_default_str();
   sub->add_option("--context", o->context, "Sign frames each side the interpolants see (0: the whole sign)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   auto* arch = sub->add_option("--arch", o->arch,
                                "Arch ratio of arched and minimum-jerk-via (default: fitted to the takes' movements)")
                    ->check(CLI::Range(-1.0, 1.0));
-  sub->add_flag("--no-trim", o->no_trim, "Keep every frame of every take (no sign boundaries)");
+  auto* no_trim = sub->add_flag("--no-trim", o->no_trim, "Keep every frame of every take (no sign boundaries)");
+  sub->add_option("--range", o->ranges,
+                  "The sign's frames FIRST:LAST given by hand, once for every take or once per take in order "
+                  "(two ranges of one take splice it with itself)")
+      ->allow_extra_args(false)
+      ->excludes(no_trim);
   sub->add_flag("--no-align", o->no_align, "Do not move each take onto the previous one");
   sub->add_flag("--rotate", o->rotate, "Also turn each take about the vertical to face as the previous one");
   sub->add_flag("--rigid", o->rigid, "Keep the lengths of marker pairs that are rigid in the signs");
@@ -75,16 +93,34 @@ void add_splice(CLI::App& app) {
                   "Write JSON: the sentence's parts (sign / transition) and every frame's source");
   sub->callback([o, arch] {
     for (const auto& in : o->in) refuse_to_overwrite(in, o->out);
+    if (!o->ranges.empty() && o->ranges.size() != 1 && o->ranges.size() != o->in.size())
+      throw usage_error(std::to_string(o->ranges.size()) + " --range options for " + std::to_string(o->in.size()) +
+                        " takes; give one for every take or one per take");
+    std::vector<c3d::recording> recs;
+    for (const auto& in : o->in) recs.push_back(load(in));
+    const double rate = recs[0].points.rate();
+    if (o->frames > 0 && double(o->frames) > std::floor(o->max_transition * rate))
+      throw usage_error("--frames " + std::to_string(o->frames) + " is " + splice::detail::fixed(double(o->frames) / rate, 2) +
+                        " s at " + o->in[0] + "'s " + splice::detail::fixed(rate, 3) + " Hz; the longest transition is " +
+                        splice::detail::fixed(o->max_transition, 2) + " s (" +
+                        std::to_string(static_cast<long long>(std::floor(o->max_transition * rate))) +
+                        " frames; --max-transition)");
+    const auto hands = split_names(o->bounds.hands);
+    const int vertical = o->bounds.options(recs[0].points).vertical_axis;
+    for (std::size_t i = 0; i < recs.size(); ++i) print_hands(recs[i].points, o->in[i], hands, vertical);
     std::vector<splice::sign<double>> signs;
     nlohmann::json found = nlohmann::json::array();
-    for (const auto& in : o->in) {
-      auto rec = load(in);
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+      const auto& in = o->in[i];
+      auto& rec = recs[i];
       if (o->no_trim) {
         signs.push_back(splice::whole_take(std::move(rec.points)));
         std::cout << in << ": whole take, " << signs.back().frames() << " frames\n";
         continue;
       }
-      const auto b = splice::find_sign_boundaries(rec.points, o->bounds.options(rec.points));
+      auto bounds = o->bounds;
+      if (!o->ranges.empty()) bounds.range = o->ranges[o->ranges.size() == 1 ? 0 : i];
+      const auto b = splice::find_sign_boundaries(rec.points, bounds.options(rec.points));
       std::cout << in << ": sign at frames " << rec.points.frame_number(b.begin) << " to "
                 << rec.points.frame_number(b.end - 1) << " (" << b.end - b.begin << " frames)\n";
       auto j = boundaries_json(rec.points, b);
@@ -93,7 +129,7 @@ void add_splice(CLI::App& app) {
       // The rest of the take stays as context that cross-fades and validation may read.
       signs.push_back(splice::trim(rec.points, b, rec.points.frames()));
     }
-    const auto hands = split_names(o->bounds.hands);
+    recs.clear();
     // The takes' own hand movements, which the arch ratio and the Fitts law learn from.
     const auto moves = natural_movements(signs, hands);
     transition_settings ts{.context = o->context, .arch_ratio = o->arch, .rigid = o->rigid};
@@ -106,6 +142,7 @@ void add_splice(CLI::App& app) {
     co.alignment.rotate_about_vertical = o->rotate;
     co.alignment.vertical_axis = o->bounds.options(signs[0].take).vertical_axis;
     co.hands = hands;
+    co.max_transition_seconds = o->max_transition;
     auto run = [&](const auto& duration) {
       return with_transition(o->method, ts, [&](const auto& policy) {
         return splice::concatenate(signs, policy, duration, co);

@@ -162,7 +162,9 @@ take load_take(const std::string& file) {
   }
   if (t.shown.empty()) throw usage_error("\"" + file + "\" has no markers to show");
   t.links = built_in_links_of(t.names);
-  for (index_type m : splice::hand_markers(c))
+  // Trails follow the hands; none when the take's guess of hands is refused (not hands).
+  const auto hands = splice::guess_hands(c);
+  for (index_type m : hands.refused.empty() ? hands.markers : std::vector<index_type>{})
     if (auto it = std::find(t.shown.begin(), t.shown.end(), m); it != t.shown.end())
       t.trail.push_back(static_cast<index_type>(it - t.shown.begin()));
   return t;

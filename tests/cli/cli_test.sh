@@ -118,6 +118,42 @@ fails_with "splice --frames excludes --duration" "excludes" \
   "$gapless" splice --frames 5 --duration fitts "$work/raw.c3d" "$work/second.c3d" -o "$work/x.c3d"
 fails_with "splice with an unknown method" "not in" \
   "$gapless" splice --method teleport "$work/raw.c3d" "$work/second.c3d" -o "$work/x.c3d"
+fails_with "splice --frames beyond the longest transition is refused before any work" \
+  "gapless: error: --frames 100000000 is 1000000.00 s at .*raw.c3d's 100.000 Hz; the longest transition is 3.00 s (300 frames; --max-transition)" \
+  "$gapless" splice --frames 100000000 "$work/raw.c3d" "$work/second.c3d" -o "$work/long.c3d"
+fails_with "splice --max-transition bounds the duration model's transitions too" \
+  "the longest transition is 0.01 s (1 frames, max_transition_seconds)" \
+  "$gapless" splice --max-transition 0.01 --duration fixed "$work/raw.c3d" "$work/second.c3d" -o "$work/long.c3d"
+check "splice --max-transition lets a longer --frames through" bash -c \
+  "'$gapless' splice --no-trim --max-transition 5 --frames 400 --method spline '$work/raw.c3d' '$work/second.c3d' -o '$work/long.c3d' | grep -q '; 400 frames of '"
+check "splice prints the hands of each take and how they were chosen" bash -c \
+  "'$gapless' splice --frames 5 '$work/raw.c3d' '$work/second.c3d' -o '$work/h.c3d' | grep -q 'raw.c3d: hands RHAND (by name)$'"
+check "splice --range: two ranges of one take, one per take" bash -c \
+  "'$gapless' splice --range 1:300 --range 301:600 --frames 10 '$work/raw.c3d' '$work/raw.c3d' -o '$work/halves.c3d' | grep -q 'wrote .*: 610 frames'"
+fails_with "splice --range: one per take or one for all" "3 --range options for 2 takes" \
+  "$gapless" splice --range 1:9 --range 10:19 --range 20:29 "$work/raw.c3d" "$work/second.c3d" -o "$work/x.c3d"
+check "segment says how the hands were chosen" bash -c \
+  "'$gapless' segment '$work/raw.c3d' | grep -q '^hands:    RHAND (by name)$' &&
+   '$gapless' segment --json --hands RFIN '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"hands_rule\"]==\"given\", d'"
+# The demo clip with every sample a gap (residual word −1).
+python3 - "$work/raw.c3d" "$work/gaps.c3d" <<'PY' || { echo "gap patch failed"; exit 1; }
+import struct, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+points, analog, first, last, start = (struct.unpack_from("<H", b, o)[0] for o in (2, 4, 6, 8, 16))
+at = (start - 1) * 512
+for f in range(last - first + 1):
+    for m in range(points):
+        struct.pack_into("<f", b, at + 16 * m + 12, -1.0)
+    at += 16 * points + 4 * analog
+open(sys.argv[2], "wb").write(b)
+PY
+fails_with "segment of a take of gaps only is an error, not the whole take as the sign" \
+  "no marker of the take's 12 has two valid frames" "$gapless" segment "$work/gaps.c3d"
+fails_with "segment of a take whose named hands have no valid frame is an error" \
+  "the hands (RHAND (given)) have no two consecutive valid frames" "$gapless" segment --hands RHAND "$work/gaps.c3d"
+check "compare names the speed markers and how they were chosen" bash -c \
+  "'$gapless' compare '$work/raw.c3d' '$work/raw.c3d' | grep -q '^speed markers (peak speed, SPARC, LDLJ): RHAND (hands of the natural take, by name)$' &&
+   '$gapless' compare --json --speed-markers RFIN '$work/raw.c3d' '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"speed_markers_rule\"]==\"given\" and d[\"speed_markers\"]==[\"RFIN\"], d'"
 check "compare: a take against itself is 0 mm off" bash -c \
   "'$gapless' compare --json '$work/raw.c3d' '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"mean_mm\"]==0 and d[\"duration_error_s\"]==0 and d[\"speed_markers\"]==[\"RHAND\"], d'"
 check "compare prints the table" bash -c \
@@ -131,6 +167,14 @@ if [ -d "$data" ]; then
     "'$gapless' segment '$data/M1_02_v2_gest1_sample0.c3d' | grep -q 'sign: from the speed minimum' &&
      '$gapless' splice --method arched '$data/M1_02_v2_gest1_sample0.c3d' '$data/M1_02_v2_gest1_sample0.c3d' -o '$work/twice.c3d' | grep -q '^arch ratio' &&
      '$gapless' compare '$work/twice.c3d' '$data/M1_02_v2_gest1_sample0.c3d' | grep -q 'rigid pairs'"
+  fails_with "segment refuses head and thigh as the hands of walking2.c3d (no hand or wrist marker)" \
+    "RFHD is named like a head marker; LTH2 is named like a leg marker; name the hand markers with --hands" \
+    "$gapless" segment "$data/walking2.c3d"
+  fails_with "compare refuses them too, naming --speed-markers" "name the speed markers with --speed-markers" \
+    "$gapless" compare "$data/walking2.c3d" "$data/walking2.c3d"
+  check "motion matching without clean movement to copy falls back to minimum jerk, saying so (Sample_Jump2)" bash -c \
+    "'$gapless' splice --method motion-match --range 1:120 --range 121:240 '$data/Sample_Jump2.c3d' '$data/Sample_Jump2.c3d' -o '$work/jump.c3d' |
+     grep -q 'junction 1: motion matched could not make .* made by minimum jerk instead'"
 else
   echo "SKIPPED: real-recording CLI checks ($data is absent)"
 fi
