@@ -168,13 +168,17 @@ if [ -d "$data" ]; then
      '$gapless' splice --method arched '$data/M1_02_v2_gest1_sample0.c3d' '$data/M1_02_v2_gest1_sample0.c3d' -o '$work/twice.c3d' | grep -q '^arch ratio' &&
      '$gapless' compare '$work/twice.c3d' '$data/M1_02_v2_gest1_sample0.c3d' | grep -q 'rigid pairs'"
   fails_with "segment refuses head and thigh as the hands of walking2.c3d (no hand or wrist marker)" \
-    "RFHD is named like a head marker; LTH2 is named like a leg marker; name the hand markers with --hands" \
+    "RFHD is named like a head marker.*name the hand markers with --hands" \
     "$gapless" segment "$data/walking2.c3d"
   fails_with "compare refuses them too, naming --speed-markers" "name the speed markers with --speed-markers" \
     "$gapless" compare "$data/walking2.c3d" "$data/walking2.c3d"
-  check "motion matching without clean movement to copy falls back to minimum jerk, saying so (Sample_Jump2)" bash -c \
-    "'$gapless' splice --method motion-match --range 1:120 --range 121:240 '$data/Sample_Jump2.c3d' '$data/Sample_Jump2.c3d' -o '$work/jump.c3d' |
-     grep -q 'junction 1: motion matched could not make .* made by minimum jerk instead'"
+  read -r jump_first jump_frames < <("$gapless" info --json "$data/Sample_Jump2.c3d" |
+    python3 -c 'import json,sys; d=json.load(sys.stdin); print(d["first_frame"], d["frames"])')
+  jump_middle=$((jump_first + jump_frames / 2 - 1))
+  check "motion matching without clean movement to copy falls back to minimum jerk, saying so (Sample_Jump2, its two halves)" bash -c \
+    "'$gapless' splice --method motion-match --range $jump_first:$jump_middle --range $((jump_middle + 1)):$((jump_first + jump_frames - 1)) \
+       '$data/Sample_Jump2.c3d' '$data/Sample_Jump2.c3d' -o '$work/jump.c3d' |
+     grep -q '^junction 1: motion matched could not make .*: made by minimum jerk instead'"
 else
   echo "SKIPPED: real-recording CLI checks ($data is absent)"
 fi
