@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -347,6 +348,36 @@ TEST_CASE_TEMPLATE("fill_options::markers fills only the named markers", Real, f
   CHECK(only.report.gaps.size() == 1);
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{}, {.markers = {"Q"}}),
                        doctest::Contains("marker \"Q\" to fill is not a marker"), gapless::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("a gap whose rebuild is not finite is declined, not reported filled", Real, float, double) {
+  // Found by robustness_test: donors at 1e30 overflow the rigid fit in float (the rotation is
+  // NaN), and a donor holding inf makes the pattern fill inf − inf; such gaps stayed NaN (or
+  // became inf) while the report said "filled".
+  const auto truth = moving_body<Real>(100);
+  auto raw = truth;
+  cut(raw, 3, 40, 45);
+  auto huge = raw;
+  huge.marker(2) *= Real(std::is_same_v<Real, float> ? 1e30 : 1e300);
+  auto infinite = raw;
+  infinite.data()(42, 3 * 0 + 1) = std::numeric_limits<Real>::infinity();
+  const auto check = [](const clip<Real>& in, const fill::fill_result<Real>& out) {
+    CHECK(valid_samples_unchanged(in, out.filled));
+    REQUIRE(out.report.gaps.size() == 1);
+    const auto& g = out.report.gaps[0];
+    for (index_type r = g.gap.begin; r < g.gap.end; ++r) {
+      INFO("row " << r << ": " << fill::to_string(g.outcome));
+      if (g.outcome == fill::gap_outcome::filled) CHECK(out.filled.position(r, 3).allFinite());
+      else CHECK(out.filled.is_gap(r, 3));
+    }
+  };
+  check(huge, fill::fill_gaps(huge, fill::rigid_body{.donors = {"A", "B", "C"}}));
+  const auto pattern = fill::fill_gaps(infinite, fill::pattern{"A"});
+  check(infinite, pattern);
+  CHECK(pattern.report.gaps[0].outcome == fill::gap_outcome::method_declined);
+  // The same clips with finite donors are filled as before.
+  CHECK(fill::fill_gaps(raw, fill::rigid_body{.donors = {"A", "B", "C"}}).report.gaps[0].outcome == fill::gap_outcome::filled);
+  CHECK(fill::fill_gaps(raw, fill::pattern{"A"}).report.gaps[0].outcome == fill::gap_outcome::filled);
 }
 
 TEST_CASE("multi-marker and auto fills beat linear interpolation on long gaps in real recordings") {

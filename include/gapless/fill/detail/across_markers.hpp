@@ -63,13 +63,19 @@ std::vector<typename clip<Real>::point> blended(const clip<Real>& raw, index_typ
   return out;
 }
 
-/// Writes the `blended` prediction into the NaN samples of gap g of marker m of `out`.
+/// Writes the `blended` prediction into the NaN samples of gap g of marker m of `out`, and
+/// returns true; writes nothing and returns false when a value it would write is not finite
+/// (a prediction that overflowed, or donors holding infinities): such a gap is not filled.
 template <class Real>
-void write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const gap& g, const span_rows& rows,
+bool write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const gap& g, const span_rows& rows,
                    const std::vector<typename clip<Real>::point>& predicted) {
   const auto values = blended(raw, m, g, rows, predicted);
   for (index_type r = g.begin; r < g.end; ++r)
+    for (int a = 0; a < 3; ++a)
+      if (std::isnan(raw.data()(r, 3 * m + a)) && !std::isfinite(values[static_cast<std::size_t>(r - g.begin)][a])) return false;
+  for (index_type r = g.begin; r < g.end; ++r)
     for (int a = 0; a < 3; ++a) put_if_missing(out.data()(r, 3 * m + a), values[static_cast<std::size_t>(r - g.begin)][a]);
+  return true;
 }
 
 /// A method's rebuild of one gap: positions over the gap's `span_rows`, and what it used.
@@ -86,7 +92,8 @@ struct prediction {
 /// `predict(m, g, rows)` returns a `prediction<Real>`: the positions of marker m over `rows`
 /// (the gap g and its boundary rows), from the other markers of `raw`, and a note for the
 /// report; or `std::nullopt` when it cannot
-/// (a donor is missing too, say); such gaps stay NaN and are reported `method_declined`.
+/// (a donor is missing too, say); such gaps stay NaN and are reported `method_declined`, as
+/// are gaps whose prediction is not finite where it would be written (see `write_blended`).
 /// Gaps are planned as for channel-wise fills (`max_gap_frames`, `min_valid_samples`); edge
 /// gaps are filled under `edge_policy::hold` and `extrapolate` alike, keeping the marker's
 /// offset from the prediction at the one boundary it has.
@@ -106,8 +113,8 @@ fill_result<Real> fill_across_markers(const clip<Real>& raw, std::string method_
       if (record.outcome == gap_outcome::filled) {
         const auto rows = prediction_rows(gaps[k], raw.frames());
         const std::optional<prediction<Real>> predicted = predict(m, gaps[k], rows);
-        if (predicted && static_cast<index_type>(predicted->positions.size()) == rows.size()) {
-          write_blended(raw, result.filled, m, gaps[k], rows, predicted->positions);
+        if (predicted && static_cast<index_type>(predicted->positions.size()) == rows.size() &&
+            write_blended(raw, result.filled, m, gaps[k], rows, predicted->positions)) {
           record.note = predicted->note;
           record.expected_error_mm = predicted->expected_error_mm;
         } else {
