@@ -108,6 +108,17 @@ TEST_CASE_TEMPLATE("fit_rigid recovers a rotation and translation, never a refle
                        gapless::invalid_argument);
   CHECK_THROWS_WITH_AS(geometry::fit_rigid<Real>(from, to, std::vector<Real>(6, Real(0))),
                        doctest::Contains("every weight is zero"), gapless::invalid_argument);
+  // No fit for points whose cross-covariance overflows, or an infinite point: all NaN, every
+  // time (the SVD refused such input and the rotation was read from unset memory, so a rigid
+  // fill of the same clip came out differently from run to run; found by robustness_test).
+  Eigen::Matrix<Real, 3, Eigen::Dynamic> far = to * Real(std::is_same_v<Real, float> ? 1e30 : 1e300);
+  Eigen::Matrix<Real, 3, Eigen::Dynamic> infinite = to;
+  infinite(1, 2) = std::numeric_limits<Real>::infinity();
+  for (const auto* target : {&far, &infinite}) {
+    const auto none = geometry::fit_rigid<Real>(from, *target);
+    CHECK(none.rotation.array().isNaN().all());
+    CHECK(none.translation.array().isNaN().all());
+  }
 }
 
 TEST_CASE_TEMPLATE("pattern fill follows the donor: Nexus's lin_F + D - lin_D", Real, float, double) {
@@ -351,9 +362,9 @@ TEST_CASE_TEMPLATE("fill_options::markers fills only the named markers", Real, f
 }
 
 TEST_CASE_TEMPLATE("a gap whose rebuild is not finite is declined, not reported filled", Real, float, double) {
-  // Found by robustness_test: donors at 1e30 overflow the rigid fit in float (the rotation is
-  // NaN), and a donor holding inf makes the pattern fill inf − inf; such gaps stayed NaN (or
-  // became inf) while the report said "filled".
+  // Found by robustness_test: donors at 1e30 overflow the rigid fit in float (no rotation),
+  // and a donor holding inf makes the pattern fill inf − inf; such gaps stayed NaN (or became
+  // inf) while the report said "filled".
   const auto truth = moving_body<Real>(100);
   auto raw = truth;
   cut(raw, 3, 40, 45);

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <span>
 #include <string>
 
@@ -39,6 +40,9 @@ struct rigid_transform {
 /// rotation about the degenerate axis is the one the SVD returns). Kabsch's SVD of the
 /// weighted cross-covariance, with the sign of the smallest singular direction flipped when
 /// needed so that the result is a rotation, never a reflection. Weights default to 1.
+///
+/// Points that are not finite, or so far out that their cross-covariance overflows (1e30 mm
+/// in float), have no fit: the transform returned is all NaN.
 ///
 /// Throws `gapless::invalid_argument` when the sets differ in size, are empty, or a weight
 /// is negative, NaN, or all weights are zero.
@@ -73,6 +77,12 @@ rigid_transform<Real> fit_rigid(const Eigen::Matrix<Real, 3, Eigen::Dynamic>& fr
   for (Eigen::Index i = 0; i < n; ++i) {
     const Real w = weights.empty() ? Real(1) : weights[static_cast<std::size_t>(i)];
     h.noalias() += w * (from.col(i) - from_mean) * (to.col(i) - to_mean).transpose();
+  }
+  if (!h.allFinite()) { // Eigen's SVD would refuse it and leave U and V unset
+    rigid_transform<Real> none;
+    none.rotation.setConstant(std::numeric_limits<Real>::quiet_NaN());
+    none.translation.setConstant(std::numeric_limits<Real>::quiet_NaN());
+    return none;
   }
   const Eigen::JacobiSVD<matrix> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
   matrix d = matrix::Identity();
