@@ -111,11 +111,12 @@ TEST_CASE_TEMPLATE("fit_rigid recovers a rotation and translation, never a refle
   // No fit for points whose cross-covariance overflows, or an infinite point: all NaN, every
   // time (the SVD refused such input and the rotation was read from unset memory, so a rigid
   // fill of the same clip came out differently from run to run; found by robustness_test).
-  Eigen::Matrix<Real, 3, Eigen::Dynamic> far = to * Real(std::is_same_v<Real, float> ? 1e30 : 1e300);
+  const Real scale = Real(std::is_same_v<Real, float> ? 1e30 : 1e300);
+  const Eigen::Matrix<Real, 3, Eigen::Dynamic> far_from = from * scale, far = to * scale;
   Eigen::Matrix<Real, 3, Eigen::Dynamic> infinite = to;
   infinite(1, 2) = std::numeric_limits<Real>::infinity();
   for (const auto* target : {&far, &infinite}) {
-    const auto none = geometry::fit_rigid<Real>(from, *target);
+    const auto none = geometry::fit_rigid<Real>(target == &far ? far_from : from, *target);
     CHECK(none.rotation.array().isNaN().all());
     CHECK(none.translation.array().isNaN().all());
   }
