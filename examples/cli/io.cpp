@@ -1,18 +1,20 @@
 // SPDX-License-Identifier: MIT
 // Loading and saving C3D files for every subcommand.
 #include <filesystem>
+#include <iostream>
 #include <system_error>
 #include <utility>
 
+#include "checks.hpp"
 #include "cli.hpp"
 
 namespace gapless::cli {
 
 c3d::recording load(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw usage_error("cannot read \"" + path.string() + "\": no such file");
-  return c3d::read(path);
+  check_files({path.string()}, {});
+  auto rec = c3d::read(path);
+  note_renamed_labels(rec, path.string(), std::cerr);
+  return rec;
 }
 
 void refuse_to_overwrite(const std::filesystem::path& in, const std::filesystem::path& out) {

@@ -1,9 +1,32 @@
 // SPDX-License-Identifier: MIT
 // gapless — command-line front end of the gapless library.
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <new>
+#include <regex>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+
+namespace {
+
+/// One line: newlines and tabs of a message become spaces.
+std::string one_line(std::string s) {
+  for (char& ch : s)
+    if (ch == '\n' || ch == '\r' || ch == '\t') ch = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+int error(const std::string& message) {
+  std::cerr << "gapless: error: " << one_line(message) << '\n';
+  return 1;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"gapless: repair optical motion-capture recordings and splice signs into sentences (C3D in, C3D out)", "gapless"};
@@ -23,12 +46,34 @@ int main(int argc, char** argv) {
   gapless::cli::add_view(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ValidationError& e) {
+    // "--max-gap: must be a whole number ..." (the checks of checks.hpp) reads as a sentence.
+    static const std::regex ours("^(-[-A-Za-z0-9]+|[A-Z0-9]+): (must .*)$");
+    std::smatch m;
+    const std::string what = e.what();
+    if (std::regex_match(what, m, ours)) return error(m[1].str() + " " + m[2].str());
+    return app.exit(e) == 0 ? 0 : 1;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 1;
+  } catch (const gapless::cli::usage_error& e) {
+    return error(e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // "[json.exception.type_error.302] type must be number, but is string": the words only.
+    std::string what = e.what();
+    if (const auto close = what.find("] "); what.starts_with("[json.exception.") && close != std::string::npos)
+      what = what.substr(close + 2);
+    return error("unexpected JSON content: " + what);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::string what = "cannot access \"" + e.path1().string() + "\"";
+    if (!e.path2().empty()) what += " or \"" + e.path2().string() + "\"";
+    return error(what + ": " + e.code().message());
+  } catch (const std::bad_alloc&) {
+    return error("out of memory: the input asks for more memory than this machine has");
   } catch (const std::exception& e) {
-    std::cerr << "gapless: error: " << e.what() << '\n';
-    return 1;
+    return error(e.what());
+  } catch (...) {
+    return error("unexpected failure (not a standard exception); please report how to reproduce it");
   }
   return 0;
 }
