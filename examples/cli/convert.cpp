@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "checks.hpp"
 #include "cli.hpp"
 
 namespace gapless::cli {
@@ -16,7 +17,7 @@ void add_convert(CLI::App& app) {
   sub->add_option("IN", o->in, "C3D file to read")->required();
   sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
   sub->callback([o] {
-    refuse_to_overwrite(o->in, o->out);
+    check_files({o->in}, {o->out});
     const auto rec = load(o->in);
     save(rec, o->in, o->out);
     std::cout << "wrote " << o->out << ": " << rec.points.markers() << " markers, " << rec.points.frames()

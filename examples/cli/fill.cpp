@@ -11,6 +11,7 @@
 #include <gapless/fill.hpp>
 #include <gapless/interp.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
 
@@ -35,7 +36,7 @@ void add_fill(CLI::App& app) {
   sub->add_option("--markers", o->markers, "Fill only these markers, comma-separated (default: all)");
   sub->add_flag("--list", o->list, "List every gap filled and what filled it");
   sub->add_option("--max-gap", o->max_gap, "Longest gap to fill, in frames (longer gaps stay and are reported)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(whole_number("frames", 0))
       ->capture_default_str();
   sub->add_flag("--keep-implausible", o->keep_implausible,
                 "Keep fills that fail the plausibility check (speed, acceleration, reach, rigid neighbours) and flag them, "
@@ -44,20 +45,22 @@ void add_fill(CLI::App& app) {
       ->check(CLI::IsMember({"leave", "hold", "extrapolate"}))
       ->capture_default_str();
   sub->add_option("--min-valid", o->min_valid, "Leave markers with fewer valid frames than this")
-      ->check(CLI::NonNegativeNumber)
+      ->check(whole_number("frames", 0))
       ->capture_default_str();
   sub->add_option("IN", o->in, "C3D file to read")->required();
   sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
   sub->callback([o] {
-    refuse_to_overwrite(o->in, o->out);
+    check_files({o->in}, {o->out});
+    check_donor_count(o->method, split_names(o->donors));
     auto rec = load(o->in);
+    const auto donors = resolve_markers(rec.points, split_names(o->donors), "--donors", o->in);
     const fill::fill_options options{.max_gap_frames = o->max_gap,
                                      .edges = edge_names.at(o->edges),
                                      .min_valid_samples = o->min_valid,
-                                     .markers = split_names(o->markers),
+                                     .markers = resolve_markers(rec.points, split_names(o->markers), "--markers", o->in),
                                      .plausibility = {.keep_implausible = o->keep_implausible}};
     const auto before = report_gaps(rec.points);
-    auto result = with_method(o->method, split_names(o->donors),
+    auto result = with_method(o->method, donors,
                               [&](const auto& method) { return fill_gaps(rec.points, method, options); });
     std::cout << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
     print_fill_report(std::cout, rec.points, result.report, o->list);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include <gapless/fill/bridge.hpp>
 #include <gapless/filter.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
 
@@ -35,9 +37,18 @@ filter::hampel_options parse_hampel(const std::string& text) {
   std::istringstream s(text);
   char comma = 0;
   if (!(s >> h.half_window) || h.half_window < 0 || (s >> comma && (comma != ',' || !(s >> h.sigmas) || h.sigmas < 0)) ||
-      !s.eof())
+      !s.eof() || !std::isfinite(h.sigmas))
     throw usage_error("--hampel takes K or K,NSIGMA (e.g. 5 or 5,3), got \"" + text + "\"");
   return h;
+}
+
+/// The error variance of `--smooth VARIANCE`: a finite number above 0 (mm^2).
+double given_variance(const std::string& text) {
+  char* end = nullptr;
+  const double variance = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !(variance > 0) || !std::isfinite(variance))
+    throw usage_error("--smooth takes gcv, mse or an error variance in mm^2 (a finite number above 0), got \"" + text + "\"");
+  return variance;
 }
 
 /// Noise variance of a channel from its second differences (for white noise of variance σ²,
@@ -82,14 +93,17 @@ struct marker_line {
 };
 
 void run_filter(const filter_options& o) {
-  refuse_to_overwrite(o.in, o.out);
+  check_files({o.in}, {o.out});
   const int lowpass_modes = int(o.lowpass.has_value()) + int(o.auto_cutoff) + int(!o.smooth.empty());
   if (lowpass_modes > 1) throw usage_error("choose one of --lowpass, --auto-cutoff and --smooth");
   if (lowpass_modes == 0 && o.hampel.empty() && !o.despike)
     throw usage_error("nothing to do: give --despike, --hampel, --lowpass, --auto-cutoff or --smooth");
+  const auto settings = o.hampel.empty() ? filter::hampel_options{} : parse_hampel(o.hampel);
+  if (!o.smooth.empty() && o.smooth != "gcv" && o.smooth != "mse") given_variance(o.smooth);
   auto rec = load(o.in);
   clip<double>& c = rec.points;
   const clip<double> original = c; // the samples as measured, for the residual words
+  if (o.lowpass) check_lowpass_cutoff("--lowpass", o.order, *o.lowpass, c.rate());
   const filter::clip_filter_options clip_options{.threads = o.threads};
   // Every stage sees either each valid run on its own or, with --bridge, the gaps of up to
   // 60 frames filled by a spline (and put back after).
@@ -109,7 +123,6 @@ void run_filter(const filter_options& o) {
   if (o.despike)
     count_spikes(stage(c, [&](const clip<double>& in) { return filter::remove_spikes(in, {}, clip_options); }));
   if (!o.hampel.empty()) {
-    const auto settings = parse_hampel(o.hampel);
     count_spikes(stage(c, [&](const clip<double>& in) { return filter::hampel(in, settings, clip_options); }));
   }
   const auto padding = padding_of(o.padding);
@@ -162,11 +175,7 @@ void run_filter(const filter_options& o) {
       std::cout << "noise variance estimated from second differences: " << variance << " mm^2\n";
       spline.smoothing = filter::predicted_mse{.variance = variance};
     } else {
-      char* end = nullptr;
-      const double variance = std::strtod(o.smooth.c_str(), &end);
-      if (end == o.smooth.c_str() || *end != '\0' || !(variance > 0))
-        throw usage_error("--smooth takes gcv, mse or an error variance in mm^2, got \"" + o.smooth + "\"");
-      spline.smoothing = filter::given_variance{.variance = variance};
+      spline.smoothing = filter::given_variance{.variance = given_variance(o.smooth)};
     }
     auto [out, report] = stage(c, [&](const clip<double>& in) { return filter::smooth(in, spline, clip_options); });
     for (auto& l : lines) l.cutoff = "spline (" + o.smooth + ")";
@@ -198,15 +207,16 @@ void add_filter(CLI::App& app) {
   sub->add_flag("--despike", o->despike,
                 "Remove spikes: samples far from the cubic through their neighbours (robust on real movement)");
   sub->add_option("--hampel", o->hampel, "Hampel despiking with half-window K (and NSIGMA, default 3): K[,NSIGMA]");
-  sub->add_option("--lowpass", o->lowpass, "Zero-phase Butterworth low-pass cutoff in Hz")->check(CLI::PositiveNumber);
-  sub->add_option("--order", o->order, "Butterworth order (1-10)")->check(CLI::Range(1, 10))->capture_default_str();
+  sub->add_option("--lowpass", o->lowpass, "Zero-phase Butterworth low-pass cutoff in Hz (above 0, below Nyquist)")
+      ->check(finite_number("Hz", -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()));
+  sub->add_option("--order", o->order, "Butterworth order (1-10)")->check(whole_number("", 1, 10))->capture_default_str();
   sub->add_option("--padding", o->padding, "filtfilt padding: matlab (3*order samples) or scipy (3*(order+1))")
       ->check(CLI::IsMember({"matlab", "scipy"}))
       ->capture_default_str();
   sub->add_option("--smooth", o->smooth, "Smoothing spline: gcv, mse, or a given error variance in mm^2");
   sub->add_flag("--auto-cutoff", o->auto_cutoff, "Choose the low-pass cutoff per marker by residual analysis (Winter)");
   sub->add_flag("--bridge", o->bridge, "Fill gaps of up to 60 frames before filtering and put them back after");
-  sub->add_option("--threads", o->threads, "Threads to share the markers among")->check(CLI::Range(1u, 64u))->capture_default_str();
+  sub->add_option("--threads", o->threads, "Threads to share the markers among")->check(whole_number("threads", 1, 64))->capture_default_str();
   sub->add_option("IN", o->in, "C3D file to read")->required();
   sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
   sub->callback([o] { run_filter(*o); });

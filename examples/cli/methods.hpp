@@ -21,13 +21,34 @@ namespace gapless::cli {
 /// Marker or method names from a comma-separated option value.
 inline std::vector<std::string> split_names(const std::string& list) { return gapless::examples::split_list(list); }
 
+/// The fill methods `with_method` knows, for --help, checks and errors.
+inline const std::vector<std::string> fill_method_names{"linear", "pchip",   "spline", "natural-spline", "akima",
+                                                        "makima", "catmull-rom", "quintic", "pattern", "rigid",
+                                                        "pca",    "affine",  "auto"};
+
+/// Throws usage_error unless `donors` suit the fill method `name`: none, or one for pattern,
+/// three or more for rigid, two or more for affine; none for the other methods.
+inline void check_donor_count(const std::string& name, const std::vector<std::string>& donors) {
+  if (donors.empty()) return;
+  if (name != "pattern" && name != "rigid" && name != "affine")
+    throw usage_error("--donors applies to --method pattern, rigid or affine, not " + name);
+  const std::size_t n = donors.size();
+  if (name == "pattern" && n != 1)
+    throw usage_error("--method pattern takes one donor, got " + std::to_string(n));
+  if (name == "rigid" && n < 3)
+    throw usage_error("--method rigid needs at least 3 donors (a rigid body needs at least 3 markers), got " +
+                      std::to_string(n));
+  if (name == "affine" && n < 2)
+    throw usage_error("--method affine needs at least 2 donors (an affine combination of one marker is that marker), got " +
+                      std::to_string(n));
+}
+
 /// Calls `fn` with the method named `name` (`donors` for pattern, rigid and affine).
 template <class Fn>
 auto with_method(const std::string& name, const std::vector<std::string>& donors, Fn&& fn) {
   using namespace gapless::interp;
   using fill::channelwise;
-  if (!donors.empty() && name != "pattern" && name != "rigid" && name != "affine")
-    throw usage_error("--donors applies to --method pattern, rigid or affine, not " + name);
+  check_donor_count(name, donors);
   if (name == "pattern") {
     if (donors.size() > 1) throw usage_error("pattern fill takes one donor, got " + std::to_string(donors.size()));
     return fn(fill::pattern{.donor = donors.empty() ? std::string() : donors[0]});
