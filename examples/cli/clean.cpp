@@ -18,6 +18,7 @@
 #include <gapless/filter.hpp>
 #include <gapless/geometry.hpp>
 
+#include "checks.hpp"
 #include "clean.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
@@ -60,8 +61,8 @@ template <class T>
 T get(const json& j, const char* key, const std::string& where) {
   try {
     return j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw usage_error("config: \"" + where + "." + key + "\": " + e.what());
+  } catch (const json::exception&) {
+    throw usage_error("config: \"" + where + "." + key + "\" is missing or of the wrong type (gapless clean --print-config shows it)");
   }
 }
 
@@ -72,10 +73,14 @@ Eigen::Vector3d vector3(const json& j, const std::string& where) {
 
 } // namespace
 
-json clean_config(const json& user) { return merged(default_clean_config(), user, ""); }
+json clean_config(const json& user) {
+  if (!user.is_object()) check_clean_config(user); // refuses it in words: the config is an object
+  return merged(default_clean_config(), user, "");
+}
 
 c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostream& log) {
   clip<double>& c = rec.points;
+  check_clean_config(config, c.rate());
   const clip<double> original = c; // the samples as measured, for the residual words
   const auto before = report_gaps(c);
   log << "input: " << c.markers() << " markers, " << c.frames() << " frames at " << c.rate() << " Hz; "
@@ -211,18 +216,20 @@ void add_clean(CLI::App& app) {
       return;
     }
     if (o->in.empty() || o->out.empty()) throw usage_error("clean needs IN.c3d and OUT.c3d");
+    check_files({o->in, o->config}, {o->out});
     json user = json::object();
     if (!o->config.empty()) {
       std::ifstream file(o->config);
       if (!file) throw usage_error("cannot read the config file " + o->config);
       try {
         user = json::parse(file);
-      } catch (const json::exception& e) {
-        throw usage_error("config " + o->config + " is not valid JSON: " + e.what());
+      } catch (const json::parse_error& e) {
+        throw usage_error("config " + o->config + " is not valid JSON (the error is at byte " + std::to_string(e.byte) + ")");
       }
     }
-    refuse_to_overwrite(o->in, o->out);
-    const auto cleaned = clean_recording(load(o->in), clean_config(user), std::cout);
+    const auto config = clean_config(user);
+    check_clean_config(config);
+    const auto cleaned = clean_recording(load(o->in), config, std::cout);
     save(cleaned, o->in, o->out);
     std::cout << "wrote " << o->out << '\n';
   });
