@@ -12,6 +12,7 @@
 #include <gapless/metrics.hpp>
 #include <gapless/splice.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
 #include "segment.hpp"
@@ -66,16 +67,18 @@ void add_compare(CLI::App& app) {
   sub->add_option("--speed-markers", o->speed_markers,
                   "Markers whose speed gives peak speed, SPARC and LDLJ (default: the natural take's hand markers)");
   sub->add_option("--dtw-band", o->band, "Sakoe-Chiba band of the DTW in frames (0: none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(whole_number("frames", 0))
       ->capture_default_str();
   sub->add_flag("--per-marker", o->per_marker, "Also print the error of every marker");
   sub->add_flag("--json", o->json, "Print JSON instead of a table");
   sub->callback([o] {
+    check_files({o->spliced, o->natural}, {});
     const auto spliced = load(o->spliced).points;
     const auto natural = load(o->natural).points;
     metrics::compare_options co;
     co.dtw_band = o->band;
-    co.speed_markers = split_names(o->speed_markers);
+    co.speed_markers = resolve_markers(natural, split_names(o->speed_markers), "--speed-markers", o->natural);
+    for (const auto& name : co.speed_markers) resolve_marker(spliced, name, "--speed-markers", o->spliced);
     std::string speed_rule = "given";
     if (co.speed_markers.empty()) {
       const auto choice = splice::guess_hands(natural);

@@ -2,14 +2,17 @@
 // gapless segment IN.c3d [--rule speed|space] [--hands A,B] [--range FIRST:LAST]
 //                 [--space-fraction F] [--vertical x|y|z] [--json]
 // — where the sign starts and ends in a take recorded from and back to rest, and why.
+#include <charconv>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
 #include "segment.hpp"
@@ -19,7 +22,7 @@ namespace gapless::cli {
 splice::boundary_options boundary_settings::options(const clip<double>& take) const {
   splice::boundary_options o;
   o.rule = rule == "space" ? splice::boundary_rule::signing_space : splice::boundary_rule::hand_speed;
-  o.hands = split_names(hands);
+  o.hands = resolve_markers(take, split_names(hands), "--hands", "the take");
   o.space_fraction = space_fraction;
   o.vertical_axis = vertical == "x" ? 0 : vertical == "y" ? 1 : 2;
   if (!range.empty()) o.manual = rows_of_range(range, take);
@@ -49,8 +52,8 @@ std::vector<sentence_part> read_sentence_parts(const std::string& path, const cl
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw usage_error("\"" + path + "\" is not valid JSON: " + e.what());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw usage_error("\"" + path + "\" is not valid JSON (the error is at byte " + std::to_string(e.byte) + ")");
   }
   if (!j.is_object() || !j.contains("parts") || !j["parts"].is_array())
     throw usage_error("\"" + path + "\" has no \"parts\" array (write one with gapless splice --annotations)");
@@ -80,15 +83,20 @@ std::vector<sentence_part> read_sentence_parts(const std::string& path, const cl
 }
 
 std::pair<index_type, index_type> rows_of_range(const std::string& range, const clip<double>& take) {
+  // Two whole numbers around one ':', nothing else ("1:2:3", "1:2x" and "1:" are refused).
   const auto colon = range.find(':');
   long first = 0, last = 0;
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument(range);
-    first = std::stol(range.substr(0, colon));
-    last = std::stol(range.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw usage_error("--range \"" + range + "\" is not FIRST:LAST (frame numbers of the file)");
-  }
+  const auto whole = [](std::string_view text, long& value) {
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    return !text.empty() && error == std::errc() && end == text.data() + text.size();
+  };
+  if (colon == std::string::npos || !whole(std::string_view(range).substr(0, colon), first) ||
+      !whole(std::string_view(range).substr(colon + 1), last))
+    throw usage_error("--range \"" + range + "\" is not FIRST:LAST (two frame numbers of the file, e.g. 100:250)");
+  if (first > last)
+    throw usage_error("--range " + range + " is reversed: the first frame " + std::to_string(first) +
+                      " comes after the last " + std::to_string(last) + " (write " + std::to_string(last) + ":" +
+                      std::to_string(first) + ")");
   const long begin = first - take.first_frame(), end = last - take.first_frame() + 1;
   if (begin < 0 || end > take.frames() || begin >= end)
     throw usage_error("--range " + range + " is outside the take's frames " + std::to_string(take.first_frame()) + ":" +
@@ -103,7 +111,7 @@ void add_boundary_options(CLI::App& sub, boundary_settings& s) {
   sub.add_option("--hands", s.hands, "Hand markers, comma-separated (default: names with HAND, else WR)");
   sub.add_option("--space-fraction", s.space_fraction,
                  "The hands are in signing space when lifted this fraction of their highest lift above rest")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_number("", 0.0, 1.0))
       ->capture_default_str();
   sub.add_option("--vertical", s.vertical, "Vertical axis of the recording")
       ->check(CLI::IsMember({"x", "y", "z"}))
@@ -142,6 +150,7 @@ void add_segment(CLI::App& app) {
   sub->add_option("--range", o->bounds.range, "The sign's frames FIRST:LAST given by hand (overrides the rule)");
   sub->add_flag("--json", o->json, "Print JSON instead of text");
   sub->callback([o] {
+    check_files({o->file}, {});
     const auto rec = load(o->file);
     const auto& take = rec.points;
     const auto bo = o->bounds.options(take);

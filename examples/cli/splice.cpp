@@ -15,6 +15,7 @@
 
 #include <gapless/splice.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
 #include "segment.hpp"
@@ -63,7 +64,7 @@ void add_splice(CLI::App& app) {
       ->check(CLI::IsMember(transition_names))
       ->capture_default_str();
   auto* frames = sub->add_option("--frames", o->frames, "Transition length in frames (a fixed duration)")
-                     ->check(CLI::NonNegativeNumber);
+                     ->check(whole_number("frames", 0));
   sub->add_option("--duration", o->duration,
                   "Duration model: fixed (30 frames), distance (30 frames per 200 mm at 100 Hz), fitts (fitted to the takes)")
       ->check(CLI::IsMember({"fixed", "distance", "fitts"}))
@@ -74,11 +75,11 @@ void add_splice(CLI::App& app) {
       ->check(CLI::Range(0.001, 60.0))
       ->capture_default_str();
   sub->add_option("--context", o->context, "Sign frames each side the interpolants see (0: the whole sign)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(whole_number("frames", 0))
       ->capture_default_str();
   auto* arch = sub->add_option("--arch", o->arch,
                                "Arch ratio of arched and minimum-jerk-via (default: fitted to the takes' movements)")
-                   ->check(CLI::Range(-1.0, 1.0));
+                   ->check(finite_number("", -1.0, 1.0));
   auto* no_trim = sub->add_flag("--no-trim", o->no_trim, "Keep every frame of every take (no sign boundaries)");
   sub->add_option("--range", o->ranges,
                   "The sign's frames FIRST:LAST given by hand, once for every take or once per take in order "
@@ -92,7 +93,7 @@ void add_splice(CLI::App& app) {
   sub->add_option("--annotations", o->annotations,
                   "Write JSON: the sentence's parts (sign / transition) and every frame's source");
   sub->callback([o, arch] {
-    for (const auto& in : o->in) refuse_to_overwrite(in, o->out);
+    check_files(o->in, {o->out, o->annotations});
     if (!o->ranges.empty() && o->ranges.size() != 1 && o->ranges.size() != o->in.size())
       throw usage_error(std::to_string(o->ranges.size()) + " --range options for " + std::to_string(o->in.size()) +
                         " takes; give one for every take or one per take");
@@ -105,7 +106,7 @@ void add_splice(CLI::App& app) {
                         splice::detail::fixed(o->max_transition, 2) + " s (" +
                         std::to_string(static_cast<long long>(std::floor(o->max_transition * rate))) +
                         " frames; --max-transition)");
-    const auto hands = split_names(o->bounds.hands);
+    const auto hands = resolve_markers(recs[0].points, split_names(o->bounds.hands), "--hands", o->in[0]);
     const int vertical = o->bounds.options(recs[0].points).vertical_axis;
     for (std::size_t i = 0; i < recs.size(); ++i) print_hands(recs[i].points, o->in[i], hands, vertical);
     std::vector<splice::sign<double>> signs;
