@@ -20,6 +20,7 @@
 
 #include <gapless/splice.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "plot.hpp"
 #include "common/svg.hpp"
@@ -61,23 +62,36 @@ std::string count_of(std::size_t n, const std::string& noun) { return std::to_st
 
 std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
-/// The index of `name` in `c` (read from `file`), or a usage_error naming it and a few markers there are.
+/// The index of `name` in `c` (read from `file`): the shared name resolver (the "Subject:"
+/// prefix may be left out; a wrong name gets the nearest names).
 index_type marker_in(const clip<double>& c, const std::string& file, const std::string& name) {
-  if (auto m = c.find_marker(name)) return *m;
-  std::string known;
-  for (index_type i = 0; i < c.markers() && i < 8; ++i) known += (i ? ", " : "") + c.marker_name(i);
-  if (c.markers() > 8) known += ", ... (" + std::to_string(c.markers()) + " in all)";
-  throw usage_error("no marker named \"" + name + "\" in " + file + "; markers: " + (known.empty() ? "none" : known));
+  return resolve_marker(c, name, "--markers", file);
 }
 
-/// The marker names to draw: `list`, else the first take's hand markers (splice::guess_hands:
-/// by name, else the two markers with the longest paths, drawn even when they are not hands).
+/// The marker names to draw: `list` (resolved in the first take), else a guess among the
+/// markers that have data: the first take's hands (splice::guess_hands, which picks only
+/// markers with data) unless that guess is refused, else the four markers with most valid
+/// frames. A guess is said on stderr.
 std::vector<std::string> chosen_markers(const take& first, const std::string& list) {
-  auto names = split_names(list);
-  if (!names.empty()) return names;
-  if (first.points.markers() == 0) throw usage_error(first.file + " has no markers");
-  for (index_type m : splice::guess_hands(first.points).markers) names.push_back(first.points.marker_name(m));
-  if (names.empty()) throw usage_error(first.file + " has no marker with two valid frames to draw; name some with --markers");
+  if (auto names = split_names(list); !names.empty()) return resolve_markers(first.points, names, "--markers", first.file);
+  const auto& c = first.points;
+  if (c.markers() == 0) throw usage_error(first.file + " has no markers");
+  std::vector<std::string> names, empty;
+  const auto hands = splice::guess_hands(c);
+  if (hands.refused.empty())
+    for (index_type m : hands.markers) (valid_frames(c, m) > 0 ? names : empty).push_back(c.marker_name(m));
+  std::string why = "the hand markers";
+  if (names.empty()) {
+    std::vector<std::pair<index_type, index_type>> valid; // valid frames, marker
+    for (index_type m = 0; m < c.markers(); ++m)
+      if (const index_type n = valid_frames(c, m); n > 0) valid.emplace_back(n, m);
+    if (valid.empty()) throw usage_error(first.file + " has no marker with data: every sample is a gap");
+    std::stable_sort(valid.begin(), valid.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (std::size_t i = 0; i < valid.size() && i < 4; ++i) names.push_back(c.marker_name(valid[i].second));
+    why = "the markers with most valid frames";
+  }
+  if (!empty.empty()) why += "; " + joined(empty) + (empty.size() == 1 ? " has" : " have") + " no data";
+  std::cerr << "plotting " << joined(names) << " (chosen: " << why << "; set --markers)\n";
   return names;
 }
 
@@ -392,9 +406,10 @@ svg::document paths(const figure& fig) {
 } // namespace
 
 std::string write_plot(const plot_request& r) {
-  for (const auto& in : r.in) refuse_to_overwrite(in, r.out);
-  if (!r.raw.empty()) refuse_to_overwrite(r.raw, r.out);
-  if (!r.annotations.empty()) refuse_to_overwrite(r.annotations, r.out);
+  std::vector<std::string> inputs = r.in;
+  inputs.push_back(r.raw);
+  inputs.push_back(r.annotations);
+  check_files(inputs, {r.out});
   if (!r.raw.empty() && r.kind != "trajectories") throw usage_error("--raw applies to --kind trajectories");
   const auto labels = split_names(r.labels);
   if (!labels.empty() && labels.size() != r.in.size())

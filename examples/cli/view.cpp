@@ -26,6 +26,7 @@
 
 #include <gapless/splice.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "segment.hpp"
 #include "view.hpp"
@@ -212,7 +213,14 @@ void add_user_links(std::vector<take>& takes, const std::string& list) {
       throw usage_error("--links: \"" + item + "\" is not A-B (two marker names joined by '-')");
     const std::string a = item.substr(0, first_dash), b = item.substr(first_dash + 1);
     for (const auto& name : {a, b})
-      if (!known(name)) throw usage_error("--links " + item + ": \"" + name + "\" is not a marker of " + files());
+      if (!known(name)) {
+        std::vector<std::string> all;
+        for (const auto& t : takes)
+          for (const auto& n : t.names)
+            if (std::find(all.begin(), all.end(), n) == all.end()) all.push_back(n);
+        throw usage_error("--links " + item + ": no marker " + name + " in " + files() +
+                          (all.empty() ? std::string() : "; nearest: " + joined(nearest_names(all, name))));
+      }
     throw usage_error("--links " + item + ": no take has both markers");
   }
 }
@@ -381,8 +389,7 @@ void fill_in(std::string& page, std::string_view key, const std::string& value) 
 void write_view(const view_request& r, std::ostream& log) {
   std::vector<std::string> inputs{r.in};
   if (!r.in2.empty()) inputs.push_back(r.in2);
-  for (const auto& in : inputs) refuse_to_overwrite(in, r.out);
-  if (!r.annotations.empty()) refuse_to_overwrite(r.annotations, r.out);
+  check_files({r.in, r.in2, r.annotations}, {r.out});
   std::vector<take> takes;
   for (const auto& in : inputs) takes.push_back(load_take(in));
   if (takes.size() == 2 && takes[0].rec.points.rate() != takes[1].rec.points.rate())
@@ -440,7 +447,7 @@ void add_view(CLI::App& app) {
                   "gapless splice --annotations JSON of the first take: its transitions are marked on the timeline");
   sub->add_option("--links", o->links, "More segment lines to draw, as A-B pairs, comma-separated");
   sub->add_option("--trail", o->trail, "Seconds of trail behind the hand markers (0: trails off)")
-      ->check(CLI::Range(0.0, 60.0))
+      ->check(finite_number("seconds", 0.0, 60.0))
       ->capture_default_str();
   sub->add_option("--title", o->title, "Title of the page (default: the labels)");
   sub->add_option("--vertical", o->vertical, "The vertical axis (auto: the axis the head is above the trunk along, else POINT:Y_SCREEN, else z)")
