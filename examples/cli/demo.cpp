@@ -19,6 +19,7 @@
 #include <gapless/metrics.hpp>
 #include <gapless/splice.hpp>
 
+#include "checks.hpp"
 #include "clean.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
@@ -119,15 +120,21 @@ void add_demo(CLI::App& app) {
   auto* sub = app.add_subcommand("demo", "Run the whole pipeline on the synthetic signer: synth, clean, segment, "
                                          "splice every pair with several methods, compare with the natural takes");
   sub->add_option("OUTDIR", o->dir, "Folder for every output (created if missing)")->required();
-  sub->add_option("--seed", o->seed, "Seed of the synthetic session")->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed of the synthetic session")->check(whole_number("", 0))->capture_default_str();
   sub->add_option("--methods", o->methods, "Transition methods to compare, comma-separated")->capture_default_str();
   sub->callback([o] {
     const auto started = std::chrono::steady_clock::now();
     const fs::path dir = o->dir, takes_dir = dir / "takes", clean_dir = dir / "clean", spliced_dir = dir / "spliced";
     const auto methods = split_names(o->methods);
-    for (const auto& m : methods)
-      if (std::find(transition_names.begin(), transition_names.end(), m) == transition_names.end())
-        throw usage_error("--methods: unknown method \"" + m + "\"");
+    if (methods.empty())
+      throw usage_error("--methods names no method; give one or more of " + joined(transition_names) + ", comma-separated");
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+      if (std::find(transition_names.begin(), transition_names.end(), methods[i]) == transition_names.end())
+        throw usage_error("--methods: unknown method \"" + methods[i] + "\"; the methods are " + joined(transition_names));
+      if (std::find(methods.begin(), methods.begin() + static_cast<std::ptrdiff_t>(i), methods[i]) != methods.begin() + static_cast<std::ptrdiff_t>(i))
+        throw usage_error("--methods names " + methods[i] + " twice; name each method once");
+    }
+    check_output_folder(o->dir);
     for (const auto& d : {clean_dir, spliced_dir}) fs::create_directories(d);
 
     // 1. The session.

@@ -8,6 +8,7 @@
 #include <string>
 #include <system_error>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "synth_files.hpp"
 
@@ -80,8 +81,11 @@ void add_synth(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "synth", "Write the synthetic signer's takes (every sign alone, every noun + adjective pair) with their ground truth");
   sub->add_option("OUTDIR", o->dir, "Folder to write into (created if missing)")->required();
-  sub->add_option("--seed", o->seed, "Seed of the performances and artefacts")->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed of the performances and artefacts")
+      ->check(whole_number("", 0))
+      ->capture_default_str();
   sub->callback([o] {
+    check_output_folder(o->dir);
     const auto session = synth::session(o->seed);
     std::cout << "synthetic signer, seed " << o->seed << ": " << session.size() << " takes into " << o->dir << '\n';
     write_session(session, o->seed, o->dir, std::cout);
