@@ -32,7 +32,7 @@ check "fill --method rigid --donors uses the named donors" bash -c \
   "'$gapless' fill --method rigid --donors RFIN,RWRA,RWRB --markers RIDX3 --list '$work/raw.c3d' '$work/rigid-donors.c3d' | grep -q 'RIDX3'"
 check "fill --method affine --donors uses the named donors" bash -c \
   "'$gapless' fill --method affine --donors RFIN,RWRA,RWRB,RHAND --markers RIDX3 --list '$work/raw.c3d' '$work/affine-donors.c3d' | grep -q 'affine (given donors)'"
-fails_with "fill --donors names an unknown marker" 'donor "NOPE" is not a marker' \
+fails_with "fill --donors names an unknown marker" '--donors: no marker NOPE in' \
   "$gapless" fill --method pattern --donors NOPE "$work/raw.c3d" "$work/nope.c3d"
 fails_with "fill --donors with a channel-wise method is refused" '--donors applies to --method pattern, rigid or affine' \
   "$gapless" fill --method spline --donors RFIN "$work/raw.c3d" "$work/nope.c3d"

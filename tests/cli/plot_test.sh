@@ -232,7 +232,7 @@ for g in root.iter(NS + 'g'):
 "
 
 # Errors.
-fails_with "an unknown marker is named, with markers there are" 'no marker named "NOPE" in .*raw.c3d; markers: CLAV, RSHO' \
+fails_with "an unknown marker is named, with the nearest names" '--markers: no marker NOPE in .*raw.c3d; nearest: ' \
   "$gapless" plot "$work/raw.c3d" --markers RHAND,NOPE -o "$work/x.svg"
 fails_with "a missing input" "no such file" "$gapless" plot "$work/absent.c3d" -o "$work/x.svg"
 fails_with "missing annotations" "no such file" "$gapless" plot "$work/raw.c3d" --annotations "$work/absent.json" -o "$work/x.svg"

@@ -77,7 +77,7 @@ for pair in ['LFHD-RFHD', 'BHD-C7', 'C7-T10', 'CLAV-STRN', 'LELB-LSHO', 'LELB-LW
 PY"
 fails_with "two takes at different rates name both" "raw.c3d is at 100 Hz and .*fast.c3d at 120 Hz" \
   "$gapless" view "$work/raw.c3d" "$work/fast.c3d" -o "$work/x.html"
-fails_with "an unknown link marker is named" '"NOPE" is not a marker of' \
+fails_with "an unknown link marker is named" 'no marker NOPE in' \
   "$gapless" view "$work/raw.c3d" --links RFIN-NOPE -o "$work/x.html"
 fails_with "a link that is not A-B" 'is not A-B' "$gapless" view "$work/raw.c3d" --links RFIN -o "$work/x.html"
 fails_with "labels must match the takes" '--labels names 1 takes but 2' \
