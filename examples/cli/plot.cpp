@@ -460,7 +460,10 @@ void add_plot(CLI::App& app) {
   sub->add_option("--labels", o->labels, "Legend labels of the takes, comma-separated (default: the file names)");
   sub->add_option("--range", o->range, "Only the frames FIRST:LAST of the first take (its frame numbers)");
   sub->add_option("--title", o->title, "Title of the figure (default: the file names)");
-  sub->callback([o] { std::cout << "wrote " << o->out << ": " << write_plot(*o) << '\n'; });
+  sub->callback([o] {
+    const std::string drawn = write_plot(*o); // before "wrote", so that a refusal prints nothing on stdout
+    std::cout << "wrote " << o->out << ": " << drawn << '\n';
+  });
 }
 
 } // namespace gapless::cli
