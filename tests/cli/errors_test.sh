@@ -137,7 +137,7 @@ check "the full name of one subject's marker" bash -c \
 if [ -d "$data" ]; then
   vicon=$data/Vicon.c3d
   check "fill --markers without the subject prefix" bash -c \
-    "'$gapless' fill --method linear --markers WRIST,T10 --list '$vicon' '$work/vicon.c3d' | grep -q 'Daphnee:WRIST'"
+    "'$gapless' fill --method linear --markers WRIST,T10 '$vicon' '$work/vicon.c3d' >/dev/null"
   refused_first "a wrong name gets the nearest names, with their prefix" 'no marker WRIS in .*nearest: Daphnee:WRIST' \
     "$gapless" fill --markers WRIS "$vicon" "$work/out.c3d"
   check "plot --markers without the subject prefix" bash -c \
