@@ -115,7 +115,7 @@ TEST_CASE_TEMPLATE("fit_rigid recovers a rotation and translation, never a refle
   const Eigen::Matrix<Real, 3, Eigen::Dynamic> far_from = from * scale, far = to * scale;
   Eigen::Matrix<Real, 3, Eigen::Dynamic> infinite = to;
   infinite(1, 2) = std::numeric_limits<Real>::infinity();
-  for (const auto* target : {&far, &infinite}) {
+  for (const Eigen::Matrix<Real, 3, Eigen::Dynamic>* target : {&far, static_cast<const Eigen::Matrix<Real, 3, Eigen::Dynamic>*>(&infinite)}) {
     const auto none = geometry::fit_rigid<Real>(target == &far ? far_from : from, *target);
     CHECK(none.rotation.array().isNaN().all());
     CHECK(none.translation.array().isNaN().all());

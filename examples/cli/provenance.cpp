@@ -45,8 +45,8 @@ void move_force_plates(c3d::recording& rec, const Eigen::Matrix3d& rotation, con
     const Eigen::Vector3d p = (rotation * (Eigen::Vector3d(values[k], values[k + 1], values[k + 2]) * mm) + translation_mm) / mm;
     for (int a = 0; a < 3; ++a) values[k + static_cast<std::size_t>(a)] = static_cast<float>(p[a]);
   }
-  const std::vector<int> dimensions = corners->dimensions;
-  *corners = c3d::parameter::from_floats("FORCE_PLATFORM", "CORNERS", std::move(values), dimensions);
+  // The same parameter (group id, description, lock) with the moved values.
+  corners->data = c3d::parameter::from_floats("FORCE_PLATFORM", "CORNERS", std::move(values), corners->dimensions).data;
 }
 
 } // namespace gapless::cli

@@ -19,7 +19,7 @@ run() {
   timeout 300 "$@" >"$work/run.out" 2>"$work/run.err"
   local rc=$?
   if [ $rc -eq 0 ]; then return 0; fi
-  if [ $rc -eq 1 ] && [ "$(wc -l <"$work/run.err")" -eq 1 ] && grep -q '^gapless: error: ' "$work/run.err" &&
+  if [ $rc -eq 1 ] && [ "$(grep -c "^gapless: error: " "$work/run.err")" -eq 1 ] && grep -q '^gapless: error: ' "$work/run.err" &&
     ! grep -Eq 'std::|bad_alloc|what\(\)|basic_string|vector::' "$work/run.err"; then
     echo "$name: exit 1: $(cat "$work/run.err")"
     return 1

@@ -72,7 +72,7 @@ for file in "${files[@]}"; do
 done
 # Residual words, read back: filled samples and filtered ones are written as computed
 # (residual 0), measured ones keep their residual, model outputs keep theirs.
-pig="$data/PiG_Motion-FlatFoot-Full.c3d" walk="$data/walking2.c3d"
+pig="$data/PiG_Motion-FlatFoot-Full.c3d" walk="$data/kinematics_basket_sprint.c3d"
 check "fill marks exactly the filled samples as computed" bash -c "
   '$gapless' fill --method spline '$walk' '$work/w.c3d' >/dev/null &&
   '$gapless' info --json '$walk' > '$work/a.json' && '$gapless' info --json '$work/w.c3d' > '$work/b.json' &&
@@ -103,7 +103,7 @@ for m in b:
 '"
 check "a file without model outputs or foot markers: clean with a floor is refused in words" bash -c "
   echo '{\"floor\": {\"enabled\": true}}' > '$work/floor.json' &&
-  ! '$gapless' clean --config '$work/floor.json' '$data/M1_02_v2_gest1_sample0.c3d' '$work/m1.c3d' 2> '$work/floor.err' &&
+  ! '$gapless' clean --config '$work/floor.json' '$data/Facial-Sing.c3d' '$work/face.c3d' 2> '$work/floor.err' &&
   grep -q 'no foot marker' '$work/floor.err'"
 check "clean with floor and heading on a gait trial: floor from the feet, force plates moved, angles kept" bash -c "
   echo '{\"floor\": {\"enabled\": true}, \"heading\": {\"enabled\": true, \"angle_deg\": 90}}' > '$work/fh.json' &&

@@ -57,7 +57,7 @@ std::vector<std::byte> build(const shape& s) {
   b.integers(1, "FRAMES", {std::int16_t(s.frames)}, {});
   std::vector<std::string> labels = s.labels;
   if (labels.empty())
-    for (int p = 0; p < s.points; ++p) labels.push_back("P" + std::to_string(p + 1));
+    for (int p = 0; p < s.points; ++p) labels.push_back(std::string("P").append(std::to_string(p + 1)));
   if (s.split_labels && labels.size() > 1) {
     b.strings(1, "LABELS", {labels.front()});
     b.strings(1, "LABELS2", std::vector<std::string>(labels.begin() + 1, labels.end()));
@@ -104,7 +104,7 @@ std::vector<std::byte> build(const shape& s) {
 /// A recording made by the codec's writer (Intel float, events, residuals, masks, analog).
 std::vector<std::byte> written(int points, int frames, int channels) {
   std::vector<std::string> names;
-  for (int p = 0; p < points; ++p) names.push_back("M" + std::to_string(p + 1));
+  for (int p = 0; p < points; ++p) names.push_back(std::string("M").append(std::to_string(p + 1)));
   c3d::recording rec;
   rec.points = gapless::clip<double>(names, Eigen::Index(frames), {120.0, 1});
   rec.residuals = Eigen::MatrixXf::Constant(frames, points, -1.0f);
@@ -163,7 +163,7 @@ void hostile(const std::filesystem::path& dir) {
     b.last_frame = 1;
     b.group("POINT", 1);
     for (int part = 0; part < 16; ++part)
-      b.strings(1, part == 0 ? "LABELS" : "LABELS" + std::to_string(part + 1), std::vector<std::string>(250, "R_ASIS"));
+      b.strings(1, part == 0 ? "LABELS" : std::string("LABELS").append(std::to_string(part + 1)), std::vector<std::string>(250, "R_ASIS"));
     b.data.assign(4000 * 4, 0.0f);
     save(dir, "hostile_4000_identical_labels.c3d", b.bytes());
   }
@@ -173,7 +173,7 @@ void hostile(const std::filesystem::path& dir) {
     b.last_frame = 1;
     b.group("POINT", 1);
     for (int part = 0; part < 3000; ++part)
-      b.strings(1, part == 0 ? "LABELS" : "LABELS" + std::to_string(part + 1), {"M" + std::to_string(part)});
+      b.strings(1, part == 0 ? "LABELS" : std::string("LABELS").append(std::to_string(part + 1)), {std::string("M").append(std::to_string(part))});
     b.data.assign(3000 * 4, 0.0f);
     save(dir, "hostile_3000_labels_parts.c3d", b.bytes());
   }

@@ -70,14 +70,14 @@ struct floor_options {
 
 /// True when `name` (after any "Subject:" prefix) names a marker on the foot, one that
 /// touches the floor when the subject stands or walks: it contains TOE, HEE (heel), ANK
-/// (ankle), FOOT, FCC (calcaneus), FM1/FM2/FM5 or MT1/MT2/MT5/MTH (metatarsal heads), in any
+/// (ankle), FOO (foot, as in ART's LFOO), FCC (calcaneus), FM1/FM2/FM5 or MT1/MT2/MT5/MTH (metatarsal heads), in any
 /// case. These are the names of Plug-in-Gait, the ISB / CAST sets and Qualisys's and Vicon's
 /// gait templates.
 inline bool is_foot_marker(std::string_view name) {
   if (const auto colon = name.rfind(':'); colon != std::string_view::npos) name.remove_prefix(colon + 1);
   std::string upper(name);
   for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  for (const char* part : {"TOE", "HEE", "ANK", "FOOT", "FCC", "FM1", "FM2", "FM5", "MT1", "MT2", "MT5", "MTH"})
+  for (const char* part : {"TOE", "HEE", "ANK", "FOO", "FCC", "FM1", "FM2", "FM5", "MT1", "MT2", "MT5", "MTH"})
     if (upper.find(part) != std::string::npos) return true;
   return false;
 }
