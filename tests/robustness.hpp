@@ -198,7 +198,9 @@ void check_fill(const std::string& entry, const hostile<Real>& h, const fill::fi
   for (index_type m = 0; m < raw.markers(); ++m) {
     const bool selected = o.markers.empty() || std::find(o.markers.begin(), o.markers.end(), raw.marker_name(m)) != o.markers.end();
     if (!selected) {
-      CHECK(std::memcmp(out.marker(m).eval().data(), raw.marker(m).eval().data(), sizeof(Real) * std::size_t(3 * raw.frames())) == 0);
+      // (no memcmp on the empty data of a 0-frame clip: its pointer may be null)
+      CHECK((raw.frames() == 0 ||
+             std::memcmp(out.marker(m).eval().data(), raw.marker(m).eval().data(), sizeof(Real) * std::size_t(3 * raw.frames())) == 0));
       continue;
     }
     if (!reports_every_gap) continue;
@@ -476,7 +478,8 @@ void relabel_and_virtual_batteries(const char* type) {
           INFO("add_virtual_marker" << t << " with " << count << " donors on " << h.description);
           REQUIRE(r.with_marker.markers() == h.c.markers() + 1);
           REQUIRE(r.with_marker.frames() == h.c.frames());
-          CHECK(std::memcmp(r.with_marker.data().data(), h.c.data().data(), sizeof(Real) * std::size_t(h.c.data().size())) == 0);
+          CHECK((h.c.data().size() == 0 ||
+                 std::memcmp(r.with_marker.data().data(), h.c.data().data(), sizeof(Real) * std::size_t(h.c.data().size())) == 0));
           CHECK(r.missing_rows >= 0);
           CHECK(r.missing_rows <= h.c.frames());
         });
