@@ -213,7 +213,6 @@ TEST_CASE("plausibility on the real recordings: no fill leaves the body") {
         CHECK_FALSE(g.implausibility.empty());
       }
     CHECK(seen);
-    // No filled pair of the ForearmL cluster ends up more than a few cm beyond its seen band.
     CHECK(gapless::testing::valid_samples_unchanged(c, result.filled));
   }
 }
