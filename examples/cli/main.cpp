@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
-#include <regex>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +24,21 @@ std::string one_line(std::string s) {
 int error(const std::string& message) {
   std::cerr << "gapless: error: " << one_line(message) << '\n';
   return 1;
+}
+
+/// True for "--max-gap: must ..." or "MARKER: must ...": an option (or a positional name in
+/// capitals), a colon, and a sentence that starts with "must".
+bool is_our_check(const std::string& what) {
+  const auto colon = what.find(": ");
+  if (colon == std::string::npos || colon == 0 || what.compare(colon + 2, 5, "must ") != 0) return false;
+  const std::string_view name(what.data(), colon);
+  const auto in = [](char c, bool option) {
+    return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || (option && (c == '-' || (c >= 'a' && c <= 'z')));
+  };
+  const bool option = name.size() >= 2 && name[0] == '-';
+  for (std::size_t i = option ? 1 : 0; i < name.size(); ++i)
+    if (!in(name[i], option)) return false;
+  return true;
 }
 
 } // namespace
@@ -48,10 +63,12 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ValidationError& e) {
     // "--max-gap: must be a whole number ..." (the checks of checks.hpp) reads as a sentence.
-    static const std::regex ours("^(-[-A-Za-z0-9]+|[A-Z0-9]+): (must .*)$");
-    std::smatch m;
-    const std::string what = e.what();
-    if (std::regex_match(what, m, ours)) return error(m[1].str() + " " + m[2].str());
+    // Plain string tests, not <regex>: GCC 12's regex compiler trips -Wmaybe-uninitialized
+    // under the sanitizer build.
+    if (const std::string what = e.what(); is_our_check(what)) {
+      const auto colon = what.find(": ");
+      return error(what.substr(0, colon) + " " + what.substr(colon + 2));
+    }
     return app.exit(e) == 0 ? 0 : 1;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
