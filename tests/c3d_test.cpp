@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <set>
@@ -858,6 +859,40 @@ TEST_CASE("c3d: read(path) decodes the data in chunks and gives what read(span) 
   }
   std::filesystem::resize_file(path, 1030); // 6 of the 20 data bytes
   CHECK_THROWS_WITH_AS(c3d::read(path), doctest::Contains("runs past the end of the file"), c3d::format_error);
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("c3d: write(path) encodes the data in chunks and writes the bytes write(rec) gives") {
+  const std::string tag = std::to_string(std::random_device{}());
+  const auto path = std::filesystem::temp_directory_path() / ("gapless_c3d_write_chunks_" + tag + ".c3d");
+  const auto file_bytes = [&] {
+    std::ifstream in(path, std::ios::binary);
+    std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::byte> out(chars.size());
+    std::memcpy(out.data(), chars.data(), chars.size());
+    return out;
+  };
+  // 120 000 frames of 80 bytes: three 4 MiB chunks and a partial one; then one frame, and none.
+  for (const Eigen::Index frames : {Eigen::Index{120000}, Eigen::Index{1}, Eigen::Index{0}}) {
+    CAPTURE(frames);
+    const auto rec = synthetic_recording(frames, 1, gapless::length_unit::metre);
+    c3d::write(rec, path);
+    const auto written = file_bytes();
+    CHECK(written.size() % 512 == 0);
+    CHECK(written == c3d::write(rec));
+  }
+  // A frame without points or analog is one zero byte, in a file as in memory.
+  c3d::recording empty;
+  empty.points = gapless::clip<double>(std::vector<std::string>{}, gapless::index_type{1000});
+  c3d::write(empty, path);
+  CHECK(file_bytes() == c3d::write(empty));
+  CHECK(c3d::read(path).points.frames() == 1000);
+  // A recording the format cannot hold leaves the file as it was.
+  auto bad = synthetic_recording(10, 1, gapless::length_unit::millimetre);
+  bad.residuals.resize(3, 3);
+  const auto before = file_bytes();
+  CHECK_THROWS_AS(c3d::write(bad, path), gapless::invalid_argument);
+  CHECK(file_bytes() == before);
   std::filesystem::remove(path);
 }
 

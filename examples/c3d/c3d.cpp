@@ -233,6 +233,30 @@ void parse_parameters(byte_source& src, std::uint64_t start, recording& rec) {
   }
 }
 
+/// `p.as_strings()`, but no more than the first `limit` strings (a reader that needs the labels
+/// of 3 points does not build the 65 535 a parameter may hold).
+std::vector<std::string> strings_of(const parameter& p, std::size_t limit) {
+  std::vector<std::string> out;
+  if (p.type != parameter_type::character || limit == 0) return out;
+  if (p.dimensions.empty()) {
+    if (!p.data.empty()) out.push_back(trim_right(std::string(1, static_cast<char>(p.data[0]))));
+    return out;
+  }
+  const std::size_t length = static_cast<std::size_t>(p.dimensions[0]);
+  if (length == 0) {
+    // No characters at all: one empty string per column, at most max_points, so
+    // that a few dimension bytes ({0, 255, 255, 255, 255}) cannot ask for billions of strings.
+    std::size_t count = 1;
+    for (std::size_t d = 1; d < p.dimensions.size(); ++d)
+      count = std::min(count * static_cast<std::size_t>(std::clamp(p.dimensions[d], 0, 255)), max_points);
+    out.assign(std::min(count, limit), std::string());
+    return out;
+  }
+  for (std::size_t at = 0; at + length <= p.data.size() && out.size() < limit; at += length)
+    out.push_back(trim_right(std::string(reinterpret_cast<const char*>(p.data.data() + at), length)));
+  return out;
+}
+
 /// The role of every point: those named in POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS or
 /// REACTIONS are model outputs of that kind, the rest markers.
 std::vector<point_role> roles_of(const std::vector<parameter>& parameters, const std::vector<std::string>& labels) {
@@ -258,19 +282,19 @@ std::vector<point_role> roles_of(const std::vector<parameter>& parameters, const
 /// parameters are indexed by name once (the first of a repeated name counts, as in
 /// `recording::find_parameter`).
 std::vector<std::string> numbered_strings(const std::vector<parameter>& parameters, std::string_view group_name,
-                                          std::string_view base) {
+                                          std::string_view base, std::size_t limit = max_points) {
+  limit = std::min(limit, max_points);
   std::unordered_map<std::string_view, const parameter*> by_name;
   for (const parameter& p : parameters)
     if (p.group == group_name) by_name.emplace(p.name, &p);
   std::vector<std::string> out;
-  for (int k = 1; out.size() < max_points; ++k) {
+  for (int k = 1; out.size() < limit; ++k) {
     const std::string name = k == 1 ? std::string(base) : std::string(base) + std::to_string(k);
     const auto it = by_name.find(name);
     if (it == by_name.end()) break;
-    // At most max_points in all (no file has more points, so no more are ever used): parts of
-    // empty strings (dimensions {0, 255, 255}) cannot add up to billions.
-    for (auto& s : it->second->as_strings()) {
-      if (out.size() == max_points) break;
+    // At most `limit` in all (no more than max_points: no file has more points, so no more are
+    // ever used): parts of empty strings (dimensions {0, 255, 255}) cannot add up to billions.
+    for (auto& s : strings_of(*it->second, limit - out.size())) {
       if (s.empty())
         out.emplace_back();
       else
@@ -350,27 +374,7 @@ std::size_t parameter::element_count() const noexcept {
   return n;
 }
 
-std::vector<std::string> parameter::as_strings() const {
-  std::vector<std::string> out;
-  if (type != parameter_type::character) return out;
-  if (dimensions.empty()) {
-    if (!data.empty()) out.push_back(trim_right(std::string(1, static_cast<char>(data[0]))));
-    return out;
-  }
-  const std::size_t length = static_cast<std::size_t>(dimensions[0]);
-  if (length == 0) {
-    // No characters at all: one empty string per column, at most max_points, so
-    // that a few dimension bytes ({0, 255, 255, 255, 255}) cannot ask for billions of strings.
-    std::size_t count = 1;
-    for (std::size_t d = 1; d < dimensions.size(); ++d)
-      count = std::min(count * static_cast<std::size_t>(std::clamp(dimensions[d], 0, 255)), max_points);
-    out.assign(count, std::string());
-    return out;
-  }
-  for (std::size_t at = 0; at + length <= data.size(); at += length)
-    out.push_back(trim_right(std::string(reinterpret_cast<const char*>(data.data() + at), length)));
-  return out;
-}
+std::vector<std::string> parameter::as_strings() const { return strings_of(*this, std::numeric_limits<std::size_t>::max()); }
 
 std::string parameter::as_string() const {
   if (type != parameter_type::character) return {};
@@ -777,12 +781,12 @@ recording read_recording(byte_source& src, const data_reader& read_data) {
   const double mm_per_unit = millimetres_per(rec.units);
 
   // Labels and descriptions.
-  rec.labels = numbered_strings(rec.parameters, "POINT", "LABELS");
+  rec.labels = numbered_strings(rec.parameters, "POINT", "LABELS", points);
   if (rec.labels.size() < points && points > 0)
     rec.warnings.push_back("POINT:LABELS names " + std::to_string(rec.labels.size()) + " of " + std::to_string(points) +
                            " points; the others are named POINTn");
   rec.labels.resize(points);
-  rec.descriptions = numbered_strings(rec.parameters, "POINT", "DESCRIPTIONS");
+  rec.descriptions = numbered_strings(rec.parameters, "POINT", "DESCRIPTIONS", points);
   rec.descriptions.resize(points);
   std::vector<std::string> names = unique_names(rec.labels, &rec.warnings);
   const std::vector<point_role> roles = roles_of(rec.parameters, rec.labels);
@@ -863,8 +867,9 @@ recording read(const std::filesystem::path& path) {
 
 namespace {
 
+/// Little-endian stores into bytes that are already there.
 struct byte_sink {
-  std::vector<std::byte> bytes;
+  std::byte* bytes;
 
   void u8(std::size_t at, std::uint8_t v) { bytes[at] = std::byte{v}; }
   void u16(std::size_t at, std::uint16_t v) {
@@ -1011,9 +1016,21 @@ std::vector<std::uint8_t> encode_parameters(const parameter_set& set) {
   return out;
 }
 
-} // namespace
+/// POINT:SCALE as written: the recording's, positive, 1 when it has none.
+float written_scale(const recording& rec) {
+  const float scale = std::fabs(rec.point_scale);
+  return std::isfinite(scale) && scale != 0 ? scale : 1.0f;
+}
 
-std::vector<std::byte> write(const recording& rec) {
+/// What `write` puts before the data, for a recording it has checked.
+struct file_start {
+  std::vector<std::byte> bytes; ///< header and parameter blocks: the data starts right after
+  std::uint64_t frame_bytes = 1; ///< one frame of the data section (1 for a frame without points or analog)
+  std::uint64_t total = 0;       ///< the file's size: whole 512-byte blocks
+};
+
+/// Checks `rec` and encodes its header and parameters (throws as `write`).
+file_start encode_start(const recording& rec) {
   const auto& c = rec.points;
   const Eigen::Index frames = c.frames(), markers = c.markers();
   const Eigen::Index channels = rec.analog.cols();
@@ -1046,10 +1063,8 @@ std::vector<std::byte> write(const recording& rec) {
            " do not fit C3D's unsigned 32-bit frame numbers";
   });
 
-  float scale = std::fabs(rec.point_scale);
-  if (!std::isfinite(scale) || scale == 0) scale = 1.0f;
+  const float scale = written_scale(rec);
   const float rate = static_cast<float>(c.rate());
-  const double mm_per_unit = millimetres_per(rec.units);
 
   // Parameters: the recording's, with what the new file needs updated.
   parameter_set set{rec.groups, rec.parameters};
@@ -1082,11 +1097,13 @@ std::vector<std::byte> write(const recording& rec) {
     const bool clip_names_from_labels =
         rec.labels.size() == std::size_t(markers) && unique_names(rec.labels, nullptr) == c.marker_names();
     const std::vector<std::string>& labels = clip_names_from_labels ? rec.labels : c.marker_names();
-    std::vector<std::string> stored = numbered_strings(set.parameters, "POINT", "LABELS");
+    // Files may hold more labels than points; those stay (and need not be decoded).
+    std::vector<std::string> stored = numbered_strings(set.parameters, "POINT", "LABELS", labels.size());
     const bool present = !stored.empty() || markers == 0;
-    stored.resize(labels.size()); // files may hold more labels than points; those stay
+    stored.resize(labels.size());
     if (!present || stored != labels) set.set_numbered_strings("POINT", "LABELS", labels);
     // The model-output lists (POINT:ANGLES, ...) from the clip's roles, where they differ.
+    const std::unordered_set<std::string_view> label_set(labels.begin(), labels.end());
     for (const point_role role : all_point_roles) {
       const auto list = c3d_list_parameter(role);
       if (!list) continue;
@@ -1097,14 +1114,13 @@ std::vector<std::byte> write(const recording& rec) {
       if (named.empty() && !stored_list) continue;
       std::vector<std::string> before = stored_list ? stored_list->as_strings() : std::vector<std::string>{};
       std::vector<std::string> written = before; // names of this role among the points written
-      std::erase_if(written, [&](const std::string& n) {
-        return std::find(labels.begin(), labels.end(), n) == labels.end();
-      });
+      std::erase_if(written, [&](const std::string& n) { return !label_set.contains(n); });
       if (written != named) set.set(parameter::from_strings("POINT", std::string(*list), named));
     }
   }
   {
-    std::vector<std::string> descriptions = rec.descriptions, stored = numbered_strings(set.parameters, "POINT", "DESCRIPTIONS");
+    std::vector<std::string> descriptions = rec.descriptions,
+                             stored = numbered_strings(set.parameters, "POINT", "DESCRIPTIONS", std::size_t(markers));
     descriptions.resize(std::size_t(markers));
     stored.resize(std::size_t(markers));
     if (descriptions != stored) set.set_numbered_strings("POINT", "DESCRIPTIONS", descriptions);
@@ -1129,8 +1145,11 @@ std::vector<std::byte> write(const recording& rec) {
   // frames than the bytes after the data start.
   const std::uint64_t data_bytes = std::uint64_t(frames) * std::max<std::uint64_t>(frame_words * 4, 1);
   const std::uint64_t total = ((data_start - 1) * block_bytes + data_bytes + block_bytes - 1) / block_bytes * block_bytes;
-  byte_sink out;
-  out.bytes.assign(static_cast<std::size_t>(total), std::byte{0});
+  file_start start;
+  start.bytes.assign(static_cast<std::size_t>((data_start - 1) * block_bytes), std::byte{0});
+  start.frame_bytes = std::max<std::uint64_t>(frame_words * 4, 1);
+  start.total = total;
+  byte_sink out{start.bytes.data()};
 
   // Header.
   out.u8(0, 2);
@@ -1163,9 +1182,23 @@ std::vector<std::byte> write(const recording& rec) {
   out.u8(parameter_offset + 3, static_cast<std::uint8_t>(processor_type::intel));
   for (std::size_t i = 0; i < parameter_bytes.size(); ++i) out.u8(parameter_offset + 4 + i, parameter_bytes[i]);
 
-  // Data: float storage, gaps as zero coordinates with residual word -1.
-  std::size_t o = static_cast<std::size_t>((data_start - 1) * block_bytes);
-  for (Eigen::Index f = 0; f < frames && frame_words > 0; ++f) {
+  return start;
+}
+
+/// Encodes frames [first, first + count) of a recording `encode_start` accepted into `data`
+/// (count × frame_bytes zero bytes): float storage, gaps as zero coordinates with residual
+/// word -1.
+void encode_frames(const recording& rec, Eigen::Index first, Eigen::Index count, std::byte* data) {
+  const auto& c = rec.points;
+  const Eigen::Index markers = c.markers(), channels = rec.analog.cols();
+  const auto per_frame = static_cast<Eigen::Index>(rec.analog_per_frame);
+  if (4 * markers + channels * per_frame == 0) return; // a frame is one zero byte
+  const bool have_residuals = rec.residuals.size() > 0, have_masks = rec.camera_masks.size() > 0;
+  const float scale = written_scale(rec);
+  const double mm_per_unit = millimetres_per(rec.units);
+  byte_sink out{data};
+  std::size_t o = 0;
+  for (Eigen::Index f = first; f < first + count; ++f) {
     for (Eigen::Index m = 0; m < markers; ++m) {
       const double x = c.data()(f, 3 * m), y = c.data()(f, 3 * m + 1), z = c.data()(f, 3 * m + 2);
       if (std::isnan(x) || std::isnan(y) || std::isnan(z)) {
@@ -1193,18 +1226,47 @@ std::vector<std::byte> write(const recording& rec) {
         o += 4;
       }
   }
-  return std::move(out.bytes);
+}
+
+} // namespace
+
+std::vector<std::byte> write(const recording& rec) {
+  file_start start = encode_start(rec);
+  const std::size_t data_offset = start.bytes.size();
+  std::vector<std::byte> bytes = std::move(start.bytes);
+  bytes.resize(static_cast<std::size_t>(start.total), std::byte{0});
+  encode_frames(rec, 0, rec.points.frames(), bytes.data() + data_offset);
+  return bytes;
 }
 
 void write(const recording& rec, const std::filesystem::path& path) {
-  const std::vector<std::byte> bytes = write(rec);
+  const file_start start = encode_start(rec); // a recording the format cannot hold leaves the file alone
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out)
     throw std::filesystem::filesystem_error("cannot create C3D file", path,
                                             std::make_error_code(std::errc::permission_denied));
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!out)
-    throw std::filesystem::filesystem_error("cannot write C3D file", path, std::make_error_code(std::errc::io_error));
+  const auto put = [&](const std::byte* bytes, std::uint64_t size) {
+    out.write(reinterpret_cast<const char*>(bytes), static_cast<std::streamsize>(size));
+    if (!out)
+      throw std::filesystem::filesystem_error("cannot write C3D file", path, std::make_error_code(std::errc::io_error));
+  };
+  put(start.bytes.data(), start.bytes.size());
+  // The data in chunks of about 4 MiB: the file's bytes are never all in memory beside the
+  // recording.
+  const Eigen::Index frames = rec.points.frames();
+  const auto chunk = static_cast<Eigen::Index>(std::max<std::uint64_t>(1, (std::uint64_t{4} << 20) / start.frame_bytes));
+  std::vector<std::byte> buffer(static_cast<std::size_t>(std::min<std::uint64_t>(std::uint64_t(chunk), std::uint64_t(frames)) *
+                                                         start.frame_bytes));
+  for (Eigen::Index f = 0; f < frames; f += chunk) {
+    const Eigen::Index n = std::min(chunk, frames - f);
+    const std::uint64_t size = std::uint64_t(n) * start.frame_bytes;
+    std::fill_n(buffer.begin(), static_cast<std::ptrdiff_t>(size), std::byte{0});
+    encode_frames(rec, f, n, buffer.data());
+    put(buffer.data(), size);
+  }
+  const std::uint64_t written = start.bytes.size() + std::uint64_t(frames) * start.frame_bytes;
+  const std::vector<std::byte> padding(static_cast<std::size_t>(start.total - written), std::byte{0});
+  put(padding.data(), padding.size());
 }
 
 std::string unit_of(const recording& rec, point_role role) {

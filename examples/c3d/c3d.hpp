@@ -185,8 +185,10 @@ recording read(std::span<const std::byte> bytes, std::string_view name_for_messa
 /// does not fit the format.
 std::vector<std::byte> write(const recording& rec);
 
-/// Writes `rec` to `path` (overwriting it). Throws as `write(rec)`, and
-/// `std::filesystem::filesystem_error` when the file cannot be written.
+/// Writes `rec` to `path` (overwriting it): the bytes `write(rec)` gives, the data encoded and
+/// written in chunks of about 4 MiB, so a large recording is never in memory twice. Throws as
+/// `write(rec)` before the file is opened (a recording the format cannot hold leaves the file as
+/// it was), and `std::filesystem::filesystem_error` when the file cannot be written.
 void write(const recording& rec, const std::filesystem::path& path);
 
 /// The unit of the points of `role` in `rec.points`: "mm" for markers and virtual markers

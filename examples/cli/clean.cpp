@@ -81,7 +81,7 @@ json clean_config(const json& user) {
 c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostream& log) {
   clip<double>& c = rec.points;
   check_clean_config(config, c.rate());
-  const clip<double> original = c; // the samples as measured, for the residual words
+  changed_samples changed(c); // for the residual words
   const auto before = report_gaps(c);
   log << "input: " << c.markers() << " markers, " << c.frames() << " frames at " << c.rate() << " Hz; "
        << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
@@ -100,6 +100,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
                 << (ch.what == fill::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
                 << (ch.what == fill::label_change::kind::swap ? "" : ")") << " frames " << c.frame_number(ch.begin) << "-"
                 << c.frame_number(ch.end - 1) << '\n';
+    changed.note(c, result.relabelled);
     c = std::move(result.relabelled);
   }
   if (const auto& f = config["fill"]; get<bool>(f, "enabled", "fill")) {
@@ -112,6 +113,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
                               [&](const auto& method) { return fill_gaps(c, method, o); });
     log << "[fill] ";
     print_fill_report(log, c, result.report, false);
+    changed.note(c, result.filled);
     c = std::move(result.filled);
   }
   if (const auto& d = config["despike"]; get<bool>(d, "enabled", "despike")) {
@@ -125,6 +127,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
       throw usage_error("config: \"despike.method\" must be hampel or local-cubic, got \"" + method + "\"");
     log << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples"
         << left_alone_note(result.report.left_alone) << '\n';
+    changed.note(c, result.filtered);
     c = std::move(result.filtered);
   }
   if (const auto& l = config["lowpass"]; get<bool>(l, "enabled", "lowpass")) {
@@ -134,6 +137,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     log << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
          << result.report.skipped.size() << " too short, left as they were" << left_alone_note(result.report.left_alone)
          << '\n';
+    changed.note(c, result.filtered);
     c = std::move(result.filtered);
   }
   const auto& virtuals = config["virtual_markers"];
@@ -151,6 +155,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     auto result = fill::add_virtual_marker(c, vm);
     log << "[virtual] " << vm.name << " from " << vm.donors.size() << " donors: " << result.missing_rows
          << " frames without donors\n";
+    changed.note(c, result.with_marker);
     c = std::move(result.with_marker);
   }
   const auto& fl = config["floor"];
@@ -170,7 +175,9 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     const double z0 = geometry::floor_height(c, floor);
     const double angle = heading ? geometry::heading_angle(c, *heading) : 0.0;
     const auto t = geometry::floor_and_heading(c, floor, heading);
-    c = geometry::transformed(c, t);
+    clip<double> moved = geometry::transformed(c, t);
+    changed.note(c, moved);
+    c = std::move(moved);
     move_force_plates(rec, t.rotation, t.translation);
     log << "[floor/heading] floor was at z = " << std::fixed << std::setprecision(1) << z0 << " mm, heading "
          << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y"
@@ -191,7 +198,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
       }
   }
   rec.labels = c.marker_names();
-  mark_computed(rec, original);
+  changed.mark(rec);
   const auto after = report_gaps(c);
   log << "output: " << c.markers() << " markers; " << after.total_gaps() << " gaps, " << after.total_missing()
        << " missing marker-frames\n";

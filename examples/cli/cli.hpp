@@ -44,11 +44,30 @@ c3d::recording recording_of(clip<double> points);
 /// Writes `rec` to `out`, refusing to overwrite `in` (the input is never overwritten).
 void save(const c3d::recording& rec, const std::filesystem::path& in, const std::filesystem::path& out);
 
-/// Sets the residual words of `rec` after a repair, as the C3D convention has them: samples
-/// equal to `original`'s (the points as read) keep their residual and camera mask; samples
-/// that are new or changed (filled, filtered, computed) get residual 0 and, where the cameras
-/// never saw them, mask 0; gaps are invalid (−1).
-void mark_computed(c3d::recording& rec, const clip<double>& original);
+/// The samples a command has changed, noted stage by stage (a byte per marker-frame), so that
+/// the residual words can be set at the end without a copy of the clip as read beside the
+/// working one (peak memory: docs/benchmarks.md).
+class changed_samples {
+public:
+  /// Nothing changed yet in `as_read`, the points as the file gave them.
+  explicit changed_samples(const clip<double>& as_read);
+  /// Notes every sample where `after` (a stage's output) differs from `before` (its input):
+  /// a gap on one side only, or another position. `before` holds markers `first`, `first` + 1,
+  /// ... of the points noted so far (all of them by default); `after` has its frames and
+  /// markers, in the same order, and may add markers after the last one (virtual markers):
+  /// those are new everywhere.
+  void note(const clip<double>& before, const clip<double>& after, index_type first = 0);
+  /// Sets the residual words of `rec` (whose points are the last stage's output), as the C3D
+  /// convention has them: unchanged samples keep their residual and camera mask; samples that
+  /// are new or changed (filled, filtered, computed) get residual 0 and, where the cameras
+  /// never saw them, mask 0; gaps are invalid (−1).
+  void mark(c3d::recording& rec) const;
+
+private:
+  using flags = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic>;
+  flags changed_; ///< frames × markers: 1 where a stage changed the sample
+  flags seen_;    ///< frames × markers as read: 1 where the file had a sample
+};
 /// Moves FORCE_PLATFORM:CORNERS (lab coordinates, in the file's unit) by x ↦ R x + t (t in
 /// mm), as the markers were moved, so that plates and markers still line up. ORIGIN is in the
 /// plate's own frame and does not change; the analog forces are in the plate's frame too.

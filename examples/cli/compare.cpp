@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -75,6 +76,16 @@ void add_compare(CLI::App& app) {
     check_files({o->spliced, o->natural}, {});
     const auto spliced = load(o->spliced).points;
     const auto natural = load(o->natural).points;
+    // The time warping keeps a step for every pair of frames (a byte each, with or without a
+    // band) and its time grows with pairs × markers: bounded before the work.
+    constexpr double max_pairs = 1e8;
+    if (const double pairs = double(spliced.frames()) * double(natural.frames()); pairs > max_pairs) {
+      std::ostringstream why;
+      why << "compare aligns every frame of one take with every frame of the other: " << spliced.frames() << " x "
+          << natural.frames() << " frames would need " << std::setprecision(3) << pairs / 1e9
+          << " GB; compare takes of at most 1e8 frame pairs (two takes of 10000 frames, 100 s at 100 Hz): it is for sentences, not whole sessions";
+      throw usage_error(why.str());
+    }
     metrics::compare_options co;
     co.dtw_band = o->band;
     co.speed_markers = resolve_markers(natural, split_names(o->speed_markers), "--speed-markers", o->natural);

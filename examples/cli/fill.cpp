@@ -64,9 +64,10 @@ void add_fill(CLI::App& app) {
                               [&](const auto& method) { return fill_gaps(rec.points, method, options); });
     std::cout << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
     print_fill_report(std::cout, rec.points, result.report, o->list);
-    const clip<double> original = std::move(rec.points);
+    changed_samples changed(rec.points);
+    changed.note(rec.points, result.filled);
     rec.points = std::move(result.filled);
-    mark_computed(rec, original);
+    changed.mark(rec);
     const auto after = report_gaps(rec.points);
     std::cout << "after:  " << after.total_gaps() << " gaps, " << after.total_missing() << " missing marker-frames\n";
     save(rec, o->in, o->out);

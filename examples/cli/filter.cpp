@@ -102,7 +102,7 @@ void run_filter(const filter_options& o) {
   if (!o.smooth.empty() && o.smooth != "gcv" && o.smooth != "mse") given_variance(o.smooth);
   auto rec = load(o.in);
   clip<double>& c = rec.points;
-  const clip<double> original = c; // the samples as measured, for the residual words
+  changed_samples changed(c); // for the residual words
   if (o.lowpass) check_lowpass_cutoff("--lowpass", o.order, *o.lowpass, c.rate());
   const filter::clip_filter_options clip_options{.threads = o.threads};
   // Every stage sees either each valid run on its own or, with --bridge, the gaps of up to
@@ -118,6 +118,7 @@ void run_filter(const filter_options& o) {
   const auto count_spikes = [&](filter::filter_result<double>&& result) {
     for (const auto& r : result.report.replaced) ++lines[static_cast<std::size_t>(r.marker_index)].spikes;
     std::cout << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
+    changed.note(c, result.filtered);
     c = std::move(result.filtered);
   };
   if (o.despike)
@@ -135,6 +136,7 @@ void run_filter(const filter_options& o) {
       l.cutoff = s.str();
     }
     count_skipped(report);
+    changed.note(c, out);
     c = std::move(out);
   } else if (o.auto_cutoff) {
     for (index_type m = 0; m < c.markers(); ++m) {
@@ -157,9 +159,9 @@ void run_filter(const filter_options& o) {
       const auto analysis = filter::residual_analysis<double>(channels, c.rate(), lowpass_at);
       const std::vector<std::string> name{c.marker_name(m)};
       const auto lowpass = filter::butterworth_lowpass<double>(o.order, analysis.cutoff_hz, c.rate());
-      auto [out, report] = stage(c.select_markers(name), [&](const clip<double>& in) {
-        return filter::filtfilt(in, lowpass, padding, clip_options);
-      });
+      const clip<double> one = c.select_markers(name);
+      auto [out, report] = stage(one, [&](const clip<double>& in) { return filter::filtfilt(in, lowpass, padding, clip_options); });
+      changed.note(one, out, m);
       c.marker(m) = out.marker(0);
       std::ostringstream s;
       s << std::fixed << std::setprecision(1) << analysis.cutoff_hz << " Hz";
@@ -180,6 +182,7 @@ void run_filter(const filter_options& o) {
     auto [out, report] = stage(c, [&](const clip<double>& in) { return filter::smooth(in, spline, clip_options); });
     for (auto& l : lines) l.cutoff = "spline (" + o.smooth + ")";
     count_skipped(report);
+    changed.note(c, out);
     c = std::move(out);
   }
 
@@ -194,7 +197,7 @@ void run_filter(const filter_options& o) {
   }
   if (const auto outputs = model_outputs(c); !outputs.empty())
     std::cout << left_alone_note(outputs).substr(2) << " (the filters work on markers)\n";
-  mark_computed(rec, original);
+  changed.mark(rec);
   save(rec, o.in, o.out);
   std::cout << "wrote " << o.out << '\n';
 }

@@ -2,8 +2,10 @@
 // What the written file says about its samples and its lab frame: residual words after a
 // repair (the C3D convention: measured samples keep theirs, computed ones are 0, gaps invalid)
 // and the force plates moved with the markers when the lab frame moves.
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -11,29 +13,56 @@
 
 namespace gapless::cli {
 
-void mark_computed(c3d::recording& rec, const clip<double>& original) {
+changed_samples::changed_samples(const clip<double>& as_read)
+    : changed_(flags::Zero(as_read.frames(), as_read.markers())), seen_(as_read.frames(), as_read.markers()) {
+  for (index_type m = 0; m < as_read.markers(); ++m)
+    for (index_type r = 0; r < as_read.frames(); ++r) seen_(r, m) = as_read.is_gap(r, m) ? 0 : 1;
+}
+
+void changed_samples::note(const clip<double>& before, const clip<double>& after, index_type first) {
+  const index_type frames = before.frames(), markers = before.markers();
+  const bool adds = after.markers() > markers;
+  const bool same_shape = after.frames() == frames && changed_.rows() == frames && first >= 0 &&
+                          first + markers <= changed_.cols() && after.markers() >= markers &&
+                          (!adds || first + markers == changed_.cols()) &&
+                          std::equal(before.marker_names().begin(), before.marker_names().end(), after.marker_names().begin());
+  if (!same_shape)
+    throw std::logic_error("changed_samples::note: a stage changed the frames or the order of the markers");
+  const auto& a = before.data();
+  const auto& b = after.data();
+  for (index_type m = 0; m < markers; ++m)
+    for (index_type r = 0; r < frames; ++r) {
+      if (changed_(r, first + m)) continue;
+      for (index_type k = 3 * m; k < 3 * m + 3; ++k)
+        if (!(a(r, k) == b(r, k) || (std::isnan(a(r, k)) && std::isnan(b(r, k))))) changed_(r, first + m) = 1;
+    }
+  if (adds) {
+    const index_type now = changed_.cols() + after.markers() - markers;
+    changed_.conservativeResize(Eigen::NoChange, now);
+    changed_.rightCols(after.markers() - markers).setOnes();
+  }
+}
+
+void changed_samples::mark(c3d::recording& rec) const {
   const clip<double>& c = rec.points;
   const index_type frames = c.frames(), markers = c.markers();
+  if (changed_.rows() != frames || changed_.cols() != markers)
+    throw std::logic_error("changed_samples::mark: the recording's points are not the last stage noted");
   if (rec.residuals.rows() != frames || rec.residuals.cols() != markers)
     rec.residuals = Eigen::MatrixXf::Zero(frames, markers);
   if (rec.camera_masks.rows() != frames || rec.camera_masks.cols() != markers)
     rec.camera_masks = c3d::camera_mask_matrix::Zero(frames, markers);
-  const bool comparable = original.frames() == frames;
-  for (index_type m = 0; m < markers; ++m) {
-    const auto found = comparable ? original.find_marker(c.marker_name(m)) : std::nullopt;
-    const index_type before = found.value_or(-1); // the point in `original`, or -1
+  for (index_type m = 0; m < markers; ++m)
     for (index_type r = 0; r < frames; ++r) {
       if (c.is_gap(r, m)) {
         rec.residuals(r, m) = -1.0f;
         rec.camera_masks(r, m) = 0;
         continue;
       }
-      const bool seen = before >= 0 && !original.is_gap(r, before);
-      if (seen && (original.position(r, before).array() == c.position(r, m).array()).all()) continue; // measured
-      rec.residuals(r, m) = 0.0f; // computed: filled, filtered or made
-      if (!seen) rec.camera_masks(r, m) = 0; // no camera saw this sample
+      if (!changed_(r, m)) continue; // measured: its word as read
+      rec.residuals(r, m) = 0.0f;    // computed: filled, filtered or made
+      if (m >= seen_.cols() || !seen_(r, m)) rec.camera_masks(r, m) = 0; // no camera saw this sample
     }
-  }
 }
 
 void move_force_plates(c3d::recording& rec, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation_mm) {

@@ -122,6 +122,14 @@ refused_first "compare: a wrong speed marker" '--speed-markers: no marker RHNAD 
 check "names match whatever their case" bash -c \
   "'$gapless' fill --markers rfin --list '$work/raw.c3d' '$work/case.c3d' | grep -q '^  filled RFIN '"
 
+# Bounded work: two takes too long for compare's time warping are refused once read, before
+# any work (17 demo clips spliced: 10 216 frames, 1.04e8 frame pairs).
+long=()
+for k in $(seq 17); do long+=("$work/raw.c3d"); done
+"$gapless" splice --no-trim -o "$work/long.c3d" "${long[@]}" >/dev/null
+refused_first "compare of two 10 216-frame takes" '10216 x 10216 frames would need 0.104 GB; .*it is for sentences' \
+  "$gapless" compare "$work/long.c3d" "$work/long.c3d"
+
 # Two subjects' markers of one name: the demo clip with RWRA and RWRB relabelled A:XX and B:XX.
 python3 - "$work/raw.c3d" "$work/subjects.c3d" <<'PY'
 import sys

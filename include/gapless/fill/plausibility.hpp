@@ -294,29 +294,33 @@ void check_plausibility(const clip<Real>& raw, fill_result<Real>& result, const 
     else
       passed.push_back(k);
   }
-  clip<Real> without_failed; // pass 2 sees only the fills that passed pass 1
-  const clip<Real>* seen = &result.filled;
-  if (!failed.empty()) {
-    without_failed = result.filled;
-    for (const auto& f : failed) {
+  // Pass 2 sees only the fills that passed pass 1: the failed ones are gaps again for it (under
+  // keep_implausible their fills wait aside and come back after), so no copy of the clip.
+  const std::size_t failed_first = failed.size();
+  std::vector<typename clip<Real>::matrix> aside;
+  for (const auto& f : failed) {
+    if (o.keep_implausible) {
       const gap_record& record = result.report.gaps[f.first];
-      without_failed.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3) =
-          raw.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3);
+      aside.emplace_back(result.filled.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3));
     }
-    seen = &without_failed;
+    revert(f.first);
   }
   for (const std::size_t k : passed) {
     const gap_record& record = result.report.gaps[k];
-    if (auto why = detail::rigid_violation(raw, *seen, record.marker_index, record.gap,
+    if (auto why = detail::rigid_violation(raw, result.filled, record.marker_index, record.gap,
                                            evidence_for(record.marker_index), o, true))
       failed.emplace_back(k, std::move(*why));
   }
-  for (auto& [k, why] : failed) {
+  for (std::size_t i = 0; i < failed.size(); ++i) {
+    auto& [k, why] = failed[i];
     gap_record& record = result.report.gaps[k];
     record.implausibility = std::move(why);
-    if (o.keep_implausible) continue;
-    record.outcome = gap_outcome::implausible;
-    revert(k);
+    if (!o.keep_implausible) {
+      record.outcome = gap_outcome::implausible;
+      revert(k);
+    } else if (i < failed_first) {
+      result.filled.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3) = aside[i];
+    }
   }
 }
 
