@@ -277,7 +277,8 @@ std::vector<point_role> roles_of(const std::vector<parameter>& parameters, const
   return roles;
 }
 
-/// LABELS, LABELS2, LABELS3, ... of a group, concatenated (the first max_points of them).
+/// LABELS, LABELS2, LABELS3, ... of a group, concatenated (the first `limit` of them, at most
+/// max_points: the reader and the writer ask for as many as there are points).
 /// O(parameters + strings): the group's
 /// parameters are indexed by name once (the first of a repeated name counts, as in
 /// `recording::find_parameter`).
