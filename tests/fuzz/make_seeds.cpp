@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <cstdio>
 #include <filesystem>
@@ -156,6 +157,19 @@ void hostile(const std::filesystem::path& dir) {
     b.entry("LABELS", 1, {0xff, 5, 0, 255, 255, 255, 255, 0});
     b.data = {1, 2, 3, 0};
     save(dir, "hostile_empty_labels_4e9_columns.c3d", b.bytes());
+  }
+  { // LABELS, LABELS2, LABELS3 of string length 0 with 21 dimension bytes each, every part
+    // asking for 255^20 empty strings (a timeout while each part could add 65 535 more)
+    file_builder b(intel, true);
+    b.points = 2;
+    b.last_frame = 1;
+    b.group("POINT", 1);
+    std::vector<std::uint8_t> entry = {0xff, 21, 0};
+    entry.insert(entry.end(), 20, 255);
+    entry.push_back(0);
+    for (const char* name : {"LABELS", "LABELS2", "LABELS3"}) b.entry(name, 1, entry);
+    b.data.assign(2 * 4, 1.0f);
+    save(dir, "hostile_empty_labels_21_dimensions_in_parts.c3d", b.bytes());
   }
   { // 4000 identical labels (the renaming was quadratic), in 16 LABELSn parts of 250
     file_builder b(intel, true);
