@@ -22,6 +22,12 @@ target_sources(gapless INTERFACE
   BASE_DIRS ${PROJECT_SOURCE_DIR}/include
   FILES ${gapless_headers})
 
+# Every public header compiles on its own (target all_verify_interface_header_sets; the test
+# `headers_alone` builds it in the release half of `make test`).
+if(GAPLESS_BUILD_TESTS)
+  set_target_properties(gapless PROPERTIES VERIFY_INTERFACE_HEADER_SETS ON)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS gapless EXPORT gapless-targets FILE_SET HEADERS)

@@ -54,6 +54,14 @@ add_test(NAME package_consumer
 # Headers include only the rooms the architecture allows.
 add_test(NAME rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rooms_test.sh ${PROJECT_SOURCE_DIR}/include)
 
+# Every public header compiles on its own, warnings as errors (CMake's
+# VERIFY_INTERFACE_HEADER_SETS: one source file per header that includes only it). Once, in
+# the release build: the sanitizers add nothing to a file that only declares.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME headers_alone
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target all_verify_interface_header_sets)
+endif()
+
 # The README's example is real code.
 if(TARGET gapless-quickstart)
   add_test(NAME docs_readme_example

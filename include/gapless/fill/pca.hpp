@@ -113,9 +113,14 @@ pca_frame make_pca_frame(const clip<Real>& raw, const std::vector<bool>& to_fill
 
 /// R2 for marker `i`: its positions (mean path added back) at `rows`, or nullopt when the
 /// components cannot be formed (fewer than two other markers usable, or too few complete
-/// frames).
-inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_type i, const std::vector<index_type>& rows,
-                                                      const pca& o, std::string* why = nullptr) {
+/// frames). A template (on the matrix type, always Eigen::MatrixXd) only so that it is compiled
+/// where a PCA fill is instantiated: as an inline function its eigensolver cost every file
+/// including this header 6 s of compiler time (docs/design/build_time.md).
+template <class Matrix = Eigen::MatrixXd>
+std::optional<Matrix> pca_reconstruct(const pca_frame& f, index_type i, const std::vector<index_type>& rows, const pca& o,
+                                      std::string* why = nullptr) {
+  using Vector = Eigen::Matrix<typename Matrix::Scalar, Eigen::Dynamic, 1>;
+  using RowVector = Eigen::Matrix<typename Matrix::Scalar, 1, Eigen::Dynamic>;
   const index_type n = f.centred.rows(), markers = f.centred.cols() / 3;
   const auto& miss_i = f.missing[std::size_t(i)];
   // The mean distance from i to the others decides which gapped markers are too far.
@@ -162,37 +167,37 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
     return std::nullopt;
   }
 
-  Eigen::VectorXd weight(cols);
+  Vector weight(cols);
   for (std::size_t k = 0; k < kept.size(); ++k) {
     const double d = f.distance(i, kept[k]);
     weight.segment(3 * index_type(k), 3).setConstant(k == 0 ? o.missing_marker_weight
                                                              : std::exp(-d * d / (2 * o.weight_scale_mm * o.weight_scale_mm)));
   }
   const auto nc = static_cast<index_type>(complete.size());
-  Eigen::MatrixXd data(nc, cols);
+  Matrix data(nc, cols);
   for (std::size_t k = 0; k < kept.size(); ++k)
     for (int a = 0; a < 3; ++a) {
       const double* from = f.centred.col(3 * kept[k] + a).data();
       double* to = data.col(3 * index_type(k) + a).data();
       for (index_type r = 0; r < nc; ++r) to[r] = from[complete[std::size_t(r)]];
     }
-  const Eigen::RowVectorXd mean = data.colwise().mean();
-  Eigen::RowVectorXd sd = ((data.rowwise() - mean).colwise().squaredNorm() / double(nc)).cwiseSqrt();
+  const RowVector mean = data.colwise().mean();
+  RowVector sd = ((data.rowwise() - mean).colwise().squaredNorm() / double(nc)).cwiseSqrt();
   for (index_type c = 0; c < cols; ++c)
     if (sd[c] == 0) sd[c] = 1;
-  const Eigen::RowVectorXd scale = weight.transpose().cwiseQuotient(sd); // normalised · weighted
-  const Eigen::MatrixXd normal = (data.rowwise() - mean).array().rowwise() * scale.array();
+  const RowVector scale = weight.transpose().cwiseQuotient(sd); // normalised · weighted
+  const Matrix normal = (data.rowwise() - mean).array().rowwise() * scale.array();
   // Principal vectors of the complete data, and of the same data with i's columns zeroed (its
   // covariance is the complete one with i's rows and columns zeroed).
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(cols, cols);
-  cov.selfadjointView<Eigen::Lower>().rankUpdate(normal.transpose(), 1.0 / double(std::max<index_type>(nc - 1, 1)));
-  cov = cov.selfadjointView<Eigen::Lower>();
-  Eigen::MatrixXd cov_zero = cov;
+  Matrix cov = Matrix::Zero(cols, cols);
+  cov.template selfadjointView<Eigen::Lower>().rankUpdate(normal.transpose(), 1.0 / double(std::max<index_type>(nc - 1, 1)));
+  cov = cov.template selfadjointView<Eigen::Lower>();
+  Matrix cov_zero = cov;
   cov_zero.topRows(3).setZero();
   cov_zero.leftCols(3).setZero();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> full(cov), zero(cov_zero);
-  const auto components = [&](const Eigen::VectorXd& eigenvalues) { // ascending → count from the top
-    const Eigen::VectorXd sv = eigenvalues.cwiseMax(0).cwiseSqrt().reverse();
+  const Eigen::SelfAdjointEigenSolver<Matrix> full(cov), zero(cov_zero);
+  const auto components = [&](const Vector& eigenvalues) { // ascending → count from the top
+    const Vector sv = eigenvalues.cwiseMax(0).cwiseSqrt().reverse();
     const double total = sv.sum();
     double running = 0;
     for (index_type k = 0; k < sv.size(); ++k)
@@ -200,10 +205,10 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
     return sv.size();
   };
   const index_type k = std::max(components(full.eigenvalues()), components(zero.eigenvalues()));
-  const Eigen::MatrixXd vn = full.eigenvectors().rightCols(k), vz = zero.eigenvectors().rightCols(k);
+  const Matrix vn = full.eigenvectors().rightCols(k), vz = zero.eigenvectors().rightCols(k);
 
   // The rows to rebuild, with i's columns zeroed (and any other missing value at its mean).
-  Eigen::MatrixXd query = Eigen::MatrixXd::Zero(static_cast<index_type>(rows.size()), cols);
+  Matrix query = Matrix::Zero(static_cast<index_type>(rows.size()), cols);
   for (std::size_t q = 0; q < rows.size(); ++q)
     for (std::size_t kk = 1; kk < kept.size(); ++kk) {
       if (f.missing[std::size_t(kept[kk])][std::size_t(rows[q])]) continue;
@@ -213,8 +218,8 @@ inline std::optional<Eigen::MatrixXd> pca_reconstruct(const pca_frame& f, index_
       }
     }
   // Scores in the zeroed basis, carried into the complete basis (x·Vz·Vzᵀ·Vn·Vnᵀ).
-  const Eigen::MatrixXd rebuilt = query * vz * (vz.transpose() * vn) * vn.transpose();
-  Eigen::MatrixXd out(static_cast<index_type>(rows.size()), 3);
+  const Matrix rebuilt = query * vz * (vz.transpose() * vn) * vn.transpose();
+  Matrix out(static_cast<index_type>(rows.size()), 3);
   for (std::size_t q = 0; q < rows.size(); ++q)
     for (int a = 0; a < 3; ++a)
       out(index_type(q), a) = mean[a] + rebuilt(index_type(q), a) / scale[a] + f.mean_path(rows[q], a);
