@@ -686,3 +686,34 @@ TEST_CASE("hand guesses: among markers with data, said how, refused when they ar
   CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(lost, named_hands({"LHAND", "RHAND"})),
                        doctest::Contains("no two consecutive valid frames"), invalid_argument);
 }
+
+TEST_CASE_TEMPLATE("any_transition and any_duration give the wrapped policy's sentence, bit for bit, and its name", Real,
+                   float, double) {
+  const auto take_a = synthetic_take<Real>(20, 40), take_b = synthetic_take<Real>(30, 50, {50, 20, 0});
+  const auto ba = splice::find_sign_boundaries(take_a), bb = splice::find_sign_boundaries(take_b);
+  const std::vector<sign<Real>> signs{splice::trim(take_a, ba, 10), splice::trim(take_b, bb, 10)};
+  const auto same = [&](const auto& policy, const auto& duration) {
+    const auto direct = splice::concatenate(signs, policy, duration);
+    const splice::any_transition<Real> erased_policy = policy;
+    const splice::any_duration erased_duration = duration;
+    CHECK(erased_policy.name == splice::policy_name(policy));
+    const auto erased = splice::concatenate(signs, erased_policy, erased_duration);
+    REQUIRE(erased.clip.frames() == direct.clip.frames());
+    CHECK(testing::same_bits(erased.clip, direct.clip));
+    CHECK(erased.notes == direct.notes);
+    CHECK(erased.sources == direct.sources);
+  };
+  same(splice::interpolated<interp::makima<double>>{}, splice::duration::fixed{17});
+  same(splice::minimum_jerk{}, splice::duration::distance_rate{});
+  same(splice::rigid_projected<splice::arched<>>{}, splice::duration::distance_rate{});
+  same(splice::cross_fade{}, splice::duration::fixed{9});
+  // A copy is independent of the policy it was made from.
+  splice::interpolated<interp::linear<double>> linear{.context_frames = 3};
+  const splice::any_transition<Real> copy = linear;
+  linear.context_frames = 0;
+  const auto a = splice::concatenate(signs, copy, splice::duration::fixed{12});
+  const auto b = splice::concatenate(signs, splice::interpolated<interp::linear<double>>{.context_frames = 3},
+                                     splice::duration::fixed{12});
+  CHECK(testing::same_bits(a.clip, b.clip));
+  CHECK(copy.name == "linear");
+}

@@ -35,4 +35,16 @@ bool valid_samples_unchanged(const clip<Real>& raw, const clip<Real>& filled) {
   return true;
 }
 
+/// Same frames, markers and samples, bit for bit (NaN equal to NaN).
+template <class Real>
+bool same_bits(const clip<Real>& a, const clip<Real>& b) {
+  if (a.frames() != b.frames() || a.markers() != b.markers()) return false;
+  for (index_type i = 0; i < a.data().size(); ++i) {
+    const Real x = a.data().data()[i], y = b.data().data()[i];
+    if (std::isnan(x) && std::isnan(y)) continue;
+    if (std::memcmp(&x, &y, sizeof(Real)) != 0) return false;
+  }
+  return true;
+}
+
 } // namespace gapless::testing

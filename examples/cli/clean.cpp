@@ -109,8 +109,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     const fill::fill_options o{.max_gap_frames = get<index_type>(f, "max_gap_frames", "fill"),
                                .edges = edge_names.at(edges),
                                .min_valid_samples = get<index_type>(f, "min_valid_samples", "fill")};
-    auto result = with_method(get<std::string>(f, "method", "fill"), get<std::vector<std::string>>(f, "donors", "fill"),
-                              [&](const auto& method) { return fill_gaps(c, method, o); });
+    auto result = fill_named(get<std::string>(f, "method", "fill"), get<std::vector<std::string>>(f, "donors", "fill"), c, o);
     log << "[fill] ";
     print_fill_report(log, c, result.report, false);
     changed.note(c, result.filled);

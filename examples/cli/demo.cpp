@@ -202,9 +202,9 @@ void add_demo(CLI::App& app) {
       metrics::compare_options co;
       co.speed_markers = {"RHAND", "LHAND"};
       for (const auto& method : methods) {
-        const auto s = with_transition(method, transition_settings{}, [&](const auto& policy) {
-          return splice::concatenate(std::span<const splice::sign<double>>(two), policy, splice::duration::distance_rate{});
-        });
+        const auto s = splice::concatenate(std::span<const splice::sign<double>>(two),
+                                           transition_named(method, transition_settings{}),
+                                           splice::duration::distance_rate{});
         const fs::path out = spliced_dir / (pair + "." + method + ".c3d");
         c3d::write(recording_of(s.clip), out);
         auto annotations = sentence_json(s, takes, two);

@@ -8,9 +8,6 @@
 #include <string>
 #include <vector>
 
-#include <gapless/fill.hpp>
-#include <gapless/interp.hpp>
-
 #include "checks.hpp"
 #include "cli.hpp"
 #include "methods.hpp"
@@ -60,8 +57,7 @@ void add_fill(CLI::App& app) {
                                      .markers = resolve_markers(rec.points, split_names(o->markers), "--markers", o->in),
                                      .plausibility = {.keep_implausible = o->keep_implausible}};
     const auto before = report_gaps(rec.points);
-    auto result = with_method(o->method, donors,
-                              [&](const auto& method) { return fill_gaps(rec.points, method, options); });
+    auto result = fill_named(o->method, donors, rec.points, options);
     std::cout << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
     print_fill_report(std::cout, rec.points, result.report, o->list);
     changed_samples changed(rec.points);

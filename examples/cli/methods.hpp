@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include <gapless/fill.hpp>
-#include <gapless/filter.hpp>
-#include <gapless/interp.hpp>
+#include <gapless/fill/channelwise.hpp>
+#include <gapless/fill/report.hpp>
+#include <gapless/filter/filtfilt.hpp>
 
 #include "cli.hpp"
 #include "common/split.hpp"
@@ -21,7 +21,7 @@ namespace gapless::cli {
 /// Marker or method names from a comma-separated option value.
 inline std::vector<std::string> split_names(const std::string& list) { return gapless::examples::split_list(list); }
 
-/// The fill methods `with_method` knows, for --help, checks and errors.
+/// The fill methods `fill_named` knows, for --help, checks and errors.
 inline const std::vector<std::string> fill_method_names{"linear", "pchip",   "spline", "natural-spline", "akima",
                                                         "makima", "catmull-rom", "quintic", "pattern", "rigid",
                                                         "pca",    "affine",  "auto"};
@@ -43,30 +43,10 @@ inline void check_donor_count(const std::string& name, const std::vector<std::st
                       std::to_string(n));
 }
 
-/// Calls `fn` with the method named `name` (`donors` for pattern, rigid and affine).
-template <class Fn>
-auto with_method(const std::string& name, const std::vector<std::string>& donors, Fn&& fn) {
-  using namespace gapless::interp;
-  using fill::channelwise;
-  check_donor_count(name, donors);
-  if (name == "pattern") {
-    if (donors.size() > 1) throw usage_error("pattern fill takes one donor, got " + std::to_string(donors.size()));
-    return fn(fill::pattern{.donor = donors.empty() ? std::string() : donors[0]});
-  }
-  if (name == "rigid") return fn(fill::rigid_body{.donors = donors});
-  if (name == "pca") return fn(fill::pca{});
-  if (name == "affine") return fn(fill::affine{.donors = donors});
-  if (name == "auto") return fn(fill::automatic{});
-  if (name == "linear") return fn(channelwise<linear<double>>{});
-  if (name == "pchip") return fn(channelwise<pchip<double>>{});
-  if (name == "spline") return fn(channelwise<cubic_spline<double>>{});
-  if (name == "natural-spline") return fn(channelwise<cubic_spline<double>>{{.boundary = natural{}}});
-  if (name == "akima") return fn(channelwise<akima<double>>{});
-  if (name == "makima") return fn(channelwise<makima<double>>{});
-  if (name == "catmull-rom") return fn(channelwise<catmull_rom<double>>{});
-  if (name == "quintic") return fn(channelwise<quintic_spline<double>>{});
-  throw usage_error("unknown fill method \"" + name + "\"");
-}
+/// Fills the gaps of `c` with the method named `name` (`donors` for pattern, rigid and
+/// affine). Defined in methods.cpp, the one file of the tool that compiles the fill methods.
+fill::fill_result<double> fill_named(const std::string& name, const std::vector<std::string>& donors, const clip<double>& c,
+                                     const fill::fill_options& options);
 
 inline const std::map<std::string, fill::edge_policy> edge_names{
     {"leave", fill::edge_policy::leave}, {"hold", fill::edge_policy::hold}, {"extrapolate", fill::edge_policy::extrapolate}};

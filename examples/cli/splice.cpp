@@ -144,24 +144,19 @@ void add_splice(CLI::App& app) {
     co.alignment.vertical_axis = o->bounds.options(signs[0].take).vertical_axis;
     co.hands = hands;
     co.max_transition_seconds = o->max_transition;
-    auto run = [&](const auto& duration) {
-      return with_transition(o->method, ts, [&](const auto& policy) {
-        return splice::concatenate(signs, policy, duration, co);
-      });
-    };
-    splice::sentence<double> s;
-    if (o->frames >= 0) s = run(splice::duration::fixed{o->frames});
-    else if (o->duration == "fixed") s = run(splice::duration::fixed{});
-    else if (o->duration == "distance") s = run(splice::duration::distance_rate{});
-    else {
+    const auto duration = [&]() -> splice::any_duration {
+      if (o->frames >= 0) return splice::duration::fixed{o->frames};
+      if (o->duration == "fixed") return splice::duration::fixed{};
+      if (o->duration == "distance") return splice::duration::distance_rate{};
       if (moves.size() < 3)
         throw usage_error("--duration fitts: the takes have " + std::to_string(moves.size()) +
                           " hand movements; need 3 to fit the law (use --duration distance)");
       const auto fit = splice::fit_fitts(moves);
       std::cout << "Fitts law T = " << fit.law.a_s << " + " << fit.law.b_s << " log2(1 + D / " << fit.law.c_mm
                 << " mm) s, fitted to " << fit.samples << " movements (rms " << fit.rms_s << " s)\n";
-      s = run(fit.law);
-    }
+      return fit.law;
+    }();
+    const auto s = splice::concatenate(signs, transition_named(o->method, ts), duration, co);
     for (const auto& n : s.notes) std::cout << n << '\n';
     save(recording_of(s.clip), o->in[0], o->out);
     std::cout << "wrote " << o->out << ": " << s.clip.frames() << " frames (" << std::fixed << std::setprecision(2)

@@ -1,19 +1,19 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The transition policies and duration models by name: shared by `gapless splice` and the
-// demo.
+// The transition policies by name: shared by `gapless splice` and the demo. The policies are
+// made in transitions.cpp, behind splice::any_transition, so that `concatenate` is compiled
+// once for the whole tool (docs/design/build_time.md).
 
 #include <string>
 #include <vector>
 
-#include <gapless/interp.hpp>
-#include <gapless/splice.hpp>
+#include <gapless/splice/any_transition.hpp>
 
 #include "cli.hpp"
 
 namespace gapless::cli {
 
-/// The names `with_transition` knows, for --help and errors.
+/// The names `transition_named` knows, for --help and errors.
 inline const std::vector<std::string> transition_names{
     "linear", "pchip",  "spline",        "akima",        "makima",       "catmull-rom", "quintic",
     "arched", "minimum-jerk", "minimum-jerk-via", "cross-fade", "motion-match", "auto"};
@@ -26,29 +26,7 @@ struct transition_settings {
   bool rigid = false; ///< wrap the policy in splice::rigid_projected
 };
 
-/// Calls `fn` with the transition policy named `name`.
-template <class Fn>
-auto with_transition(const std::string& name, const transition_settings& s, Fn&& fn) {
-  using namespace gapless::interp;
-  auto call = [&](auto policy) {
-    if (s.rigid) return fn(splice::rigid_projected<decltype(policy)>{.inner = policy});
-    return fn(policy);
-  };
-  if (name == "linear") return call(splice::interpolated<linear<double>>{.context_frames = s.context});
-  if (name == "pchip") return call(splice::interpolated<pchip<double>>{.context_frames = s.context});
-  if (name == "spline") return call(splice::interpolated<cubic_spline<double>>{.context_frames = s.context});
-  if (name == "akima") return call(splice::interpolated<akima<double>>{.context_frames = s.context});
-  if (name == "makima") return call(splice::interpolated<makima<double>>{.context_frames = s.context});
-  if (name == "catmull-rom") return call(splice::interpolated<catmull_rom<double>>{.context_frames = s.context});
-  if (name == "quintic")
-    return call(splice::interpolated<quintic_spline<double>>{.context_frames = s.context > 0 ? s.context : 48});
-  if (name == "arched") return call(splice::arched<>{.context_frames = s.context, .arch_ratio = s.arch_ratio});
-  if (name == "minimum-jerk") return call(splice::minimum_jerk{});
-  if (name == "minimum-jerk-via") return call(splice::minimum_jerk{.via_arch_ratio = s.arch_ratio});
-  if (name == "cross-fade") return call(splice::cross_fade{});
-  if (name == "motion-match") return call(splice::motion_matched{});
-  if (name == "auto") return call(splice::automatic{});
-  throw usage_error("unknown transition method \"" + name + "\"");
-}
+/// The transition policy named `name`; throws usage_error for a name not in transition_names.
+splice::any_transition<double> transition_named(const std::string& name, const transition_settings& s);
 
 } // namespace gapless::cli

@@ -2,9 +2,10 @@
 #pragma once
 /// \file
 /// gapless splice: signs into sentences — sign boundaries, trimming, alignment, duration
-/// models, transition policies and `concatenate`.
+/// models, transition policies (and `any_transition`, one chosen at run time) and `concatenate`.
 
 #include "gapless/splice/align.hpp"
+#include "gapless/splice/any_transition.hpp"
 #include "gapless/splice/automatic.hpp"
 #include "gapless/splice/boundaries.hpp"
 #include "gapless/splice/concatenate.hpp"

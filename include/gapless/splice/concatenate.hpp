@@ -206,7 +206,7 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     notes.push_back("junction " + std::to_string(i) + ": " +
                     (seen ? "hands travel " + detail::fixed(travel) + " mm" : std::string("no hand marker valid at both ends")) +
                     (!resting.empty() && !all_rest ? " (" + resting + " resting at one end, not counted)" : "") + "; " +
-                    std::to_string(n) + " frames of " + Transition::name);
+                    std::to_string(n) + " frames of " + policy_name(transition));
   }
 
   sentence<Real> out{gapless::clip<Real>(names, total, time_base{ready[0].take.rate(), 1}), {}, {}, std::move(notes)};
@@ -227,12 +227,12 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
         const std::string junction_text = "junction " + std::to_string(i) + ": ";
         if (!unmade.empty()) {
           expects(o.when_unmade == concatenate_options::unmade_rule::fall_back, [&] {
-            return "concatenate: " + junction_text + Transition::name + " made no transition for " +
+            return "concatenate: " + junction_text + policy_name(transition) + " made no transition for " +
                    std::to_string(unmade.size()) + " markers valid at both ends (" + detail::name_list(names, unmade) +
                    "): too little valid movement around the junction for it";
           });
           const std::size_t straight = detail::make_unmade(made, ready[i - 1], ready[i], unmade);
-          out.notes.push_back(junction_text + Transition::name + " could not make " + std::to_string(unmade.size()) +
+          out.notes.push_back(junction_text + policy_name(transition) + " could not make " + std::to_string(unmade.size()) +
                               " markers valid at both ends (" + detail::name_list(names, unmade) +
                               "): made by minimum jerk instead" +
                               (straight ? " (" + std::to_string(straight) +

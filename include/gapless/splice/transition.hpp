@@ -15,6 +15,8 @@
 #include <concepts>
 #include <limits>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
@@ -25,13 +27,22 @@
 
 namespace gapless::splice {
 
-/// A transition policy for clips of scalar `Real`.
+/// A transition policy for clips of scalar `Real`: `transition(a, b, frames)` makes the
+/// frames × 3·markers between sign a's last row and b's first, and `name` (a static
+/// constant of the policy type, or a member of a policy chosen at run time such as
+/// `any_transition`) says what made them in the sentence's notes.
 template <class P, class Real>
 concept transition_policy = std::floating_point<Real> && std::copyable<P> &&
     requires(const P& p, const sign<Real>& a, const sign<Real>& b, index_type frames) {
       { p.transition(a, b, frames) } -> std::same_as<typename clip<Real>::matrix>;
-      { P::name } -> std::convertible_to<const char*>;
+      { p.name } -> std::convertible_to<std::string_view>;
     };
+
+/// The name of policy `p`, for notes and reports.
+template <class P>
+std::string policy_name(const P& p) {
+  return std::string(std::string_view(p.name));
+}
 
 namespace detail {
 
