@@ -586,81 +586,85 @@ void decode_frames(const byte_source& src, std::uint64_t at, Eigen::Index first,
 /// Decodes the whole data section, given the layout, into the matrices (sized for it).
 using data_reader = std::function<void(const data_layout&, Eigen::MatrixXd&, recording&)>;
 
-/// Everything but the data section: header, parameters, layout checks, labels; `read_data` then
-/// fills the data, and the clip is made.
-recording read_recording(byte_source& src, const data_reader& read_data) {
-  recording rec;
+/// The header section (block 1, c3d.org "The header section"): the words a reader needs. The
+/// processor type, which decides how every word is read, comes first from the parameter
+/// section's header.
+struct header_words {
+  std::uint8_t parameter_block = 0;
+  std::uint64_t parameter_offset = 0; ///< of the parameter section's 4-byte header
+  std::uint32_t points = 0, analog_words = 0, first = 0, last = 0, data_start = 0, analog_per_frame = 0;
+  float scale = 0, rate = 0;
+};
 
+/// Reads the header words, the processor type and the header's events (into `rec`).
+header_words read_header(byte_source& src, recording& rec) {
+  header_words h;
   src.need(0, block_bytes, "the header");
-  const std::uint8_t parameter_block = src.u8(0);
-  if (parameter_block == 0) src.fail(0, "the parameter-section pointer (header byte 1) is 0; expected a block number >= 2");
+  h.parameter_block = src.u8(0);
+  if (h.parameter_block == 0) src.fail(0, "the parameter-section pointer (header byte 1) is 0; expected a block number >= 2");
   if (src.u8(1) != data_format_key)
     rec.warnings.push_back("header byte 2 is " + std::to_string(src.u8(1)) + ", not 0x50 ('P'); read as 3D point data");
-  const std::uint64_t parameter_offset = (std::uint64_t(parameter_block) - 1) * block_bytes;
-  src.need(parameter_offset, 4, "the parameter-section header");
-  switch (src.u8(parameter_offset + 3)) {
+  h.parameter_offset = (std::uint64_t(h.parameter_block) - 1) * block_bytes;
+  src.need(h.parameter_offset, 4, "the parameter-section header");
+  switch (src.u8(h.parameter_offset + 3)) {
   case 84: src.processor = processor_type::intel; break;
   case 85: src.processor = processor_type::dec; break;
   case 86: src.processor = processor_type::mips; break;
   default:
-    src.fail(parameter_offset + 3, "processor type byte is " + std::to_string(src.u8(parameter_offset + 3)) +
-                                       "; expected 84 (Intel), 85 (DEC) or 86 (MIPS)");
+    src.fail(h.parameter_offset + 3, "processor type byte is " + std::to_string(src.u8(h.parameter_offset + 3)) +
+                                         "; expected 84 (Intel), 85 (DEC) or 86 (MIPS)");
   }
   rec.processor = src.processor;
 
   // Header words (1-based word n at byte 2(n-1)).
-  const std::uint32_t header_points = src.u16(2);
-  const std::uint32_t header_analog_words = src.u16(4);
-  const std::uint32_t header_first = src.u16(6);
-  const std::uint32_t header_last = src.u16(8);
+  h.points = src.u16(2);
+  h.analog_words = src.u16(4);
+  h.first = src.u16(6);
+  h.last = src.u16(8);
   rec.max_interpolation_gap = src.u16(10);
-  const float header_scale = src.f32(12);
-  const std::uint32_t header_data_start = src.u16(16);
-  const std::uint32_t header_analog_per_frame = src.u16(18);
-  const float header_rate = src.f32(20);
-  {
-    const int count = src.i16(300);
-    if (count < 0 || count > max_header_events)
-      rec.warnings.push_back("header event count " + std::to_string(count) + " is outside 0..18; events ignored");
-    else
-      for (int e = 0; e < count; ++e) {
-        event ev;
-        ev.time_seconds = src.f32(304 + 4u * unsigned(e));
-        ev.displayed = src.u8(376 + unsigned(e)) != 0;
-        std::string label(4, ' ');
-        for (unsigned c = 0; c < 4; ++c) label[c] = static_cast<char>(src.u8(396 + 4u * unsigned(e) + c));
-        ev.label = trim_right(std::move(label));
-        rec.events.push_back(std::move(ev));
-      }
-  }
+  h.scale = src.f32(12);
+  h.data_start = src.u16(16);
+  h.analog_per_frame = src.u16(18);
+  h.rate = src.f32(20);
 
-  parse_parameters(src, parameter_offset + 4, rec);
+  const int count = src.i16(300);
+  if (count < 0 || count > max_header_events)
+    rec.warnings.push_back("header event count " + std::to_string(count) + " is outside 0..18; events ignored");
+  else
+    for (int e = 0; e < count; ++e) {
+      event ev;
+      ev.time_seconds = src.f32(304 + 4u * unsigned(e));
+      ev.displayed = src.u8(376 + unsigned(e)) != 0;
+      std::string label(4, ' ');
+      for (unsigned c = 0; c < 4; ++c) label[c] = static_cast<char>(src.u8(396 + 4u * unsigned(e) + c));
+      ev.label = trim_right(std::move(label));
+      rec.events.push_back(std::move(ev));
+    }
+  return h;
+}
 
-  // Storage: the sign of POINT:SCALE (the header's copy when the parameter is missing).
-  float scale = header_scale;
+/// The point scale: POINT:SCALE, else the header's copy. Its sign is the storage (negative:
+/// floats, positive: integers times the scale).
+float point_scale(const byte_source& src, const header_words& h, recording& rec) {
+  float scale = h.scale;
   if (const parameter* p = rec.find_parameter("POINT", "SCALE"); p && p->element_count() >= 1 && !p->data.empty()) {
     const float s = p->as_floats().front();
     if (std::isfinite(s) && s != 0) {
-      if ((s < 0) != (header_scale < 0))
+      if ((s < 0) != (h.scale < 0))
         rec.warnings.push_back("POINT:SCALE " + std::to_string(s) + " and the header scale " +
-                               std::to_string(header_scale) + " disagree in sign; POINT:SCALE used");
+                               std::to_string(h.scale) + " disagree in sign; POINT:SCALE used");
       scale = s;
     }
   }
   if (!std::isfinite(scale) || scale == 0)
     src.fail(12, "the point scale (POINT:SCALE and header words 7-8) is " + std::to_string(scale) +
                      "; expected a finite non-zero number");
-  rec.point_scale = scale;
-  const bool float_storage = scale < 0;
-  const float abs_scale = std::fabs(scale);
+  return scale;
+}
 
-  // Layout of a frame: from the header (it is what the data section was written with).
-  const std::uint32_t points = header_points;
-  if (const parameter* p = rec.find_parameter("POINT", "USED"); p && !p->data.empty() && p->as_unsigned().front() != points)
-    rec.warnings.push_back("POINT:USED is " + std::to_string(p->as_unsigned().front()) + " but the header says " +
-                           std::to_string(points) + " points; the header is used");
-
-  float rate = header_rate;
+/// The point rate: POINT:RATE when it is a positive number, else the header's.
+float point_rate(const byte_source& src, const header_words& h, const recording& rec) {
+  float rate = h.rate;
   if (const parameter* p = rec.find_parameter("POINT", "RATE"); p && !p->data.empty()) {
     const float r = p->as_floats().front();
     if (std::isfinite(r) && r > 0) rate = r;
@@ -668,53 +672,70 @@ recording read_recording(byte_source& src, const data_reader& read_data) {
   if (!(std::isfinite(rate) && rate > 0))
     src.fail(20, "the point rate (POINT:RATE and header words 11-12) is " + std::to_string(rate) +
                      "; expected a positive number");
+  return rate;
+}
 
-  std::uint32_t analog_per_frame = header_analog_per_frame;
-  if (header_analog_words > 0 && analog_per_frame == 0) {
+struct analog_layout {
+  std::uint32_t per_frame = 0, channels = 0;
+};
+
+/// Analog samples per point frame and channels, from the header (what the data section was
+/// written with); ANALOG:RATE / POINT:RATE when the header leaves the samples per frame 0.
+analog_layout analog_of(const byte_source& src, const header_words& h, float rate, recording& rec) {
+  std::uint32_t per_frame = h.analog_per_frame;
+  if (h.analog_words > 0 && per_frame == 0) {
     if (const parameter* p = rec.find_parameter("ANALOG", "RATE"); p && !p->data.empty()) {
       const double ratio = double(p->as_floats().front()) / double(rate);
-      if (ratio >= 1 && ratio <= 65535 && ratio == std::floor(ratio)) analog_per_frame = std::uint32_t(ratio);
+      if (ratio >= 1 && ratio <= 65535 && ratio == std::floor(ratio)) per_frame = std::uint32_t(ratio);
     }
-    if (analog_per_frame == 0)
-      src.fail(18, "the header has " + std::to_string(header_analog_words) +
+    if (per_frame == 0)
+      src.fail(18, "the header has " + std::to_string(h.analog_words) +
                        " analog words per frame but 0 samples per frame, and ANALOG:RATE / POINT:RATE is not a whole number");
   }
-  if (analog_per_frame > 0 && header_analog_words % analog_per_frame != 0)
-    src.fail(4, "the header's " + std::to_string(header_analog_words) + " analog words per frame are not a multiple of its " +
-                    std::to_string(analog_per_frame) + " samples per frame");
-  const std::uint32_t channels = analog_per_frame > 0 ? header_analog_words / analog_per_frame : 0;
+  if (per_frame > 0 && h.analog_words % per_frame != 0)
+    src.fail(4, "the header's " + std::to_string(h.analog_words) + " analog words per frame are not a multiple of its " +
+                    std::to_string(per_frame) + " samples per frame");
+  const std::uint32_t channels = per_frame > 0 ? h.analog_words / per_frame : 0;
   if (const parameter* p = rec.find_parameter("ANALOG", "USED"); p && !p->data.empty() && p->as_unsigned().front() != channels)
     rec.warnings.push_back("ANALOG:USED is " + std::to_string(p->as_unsigned().front()) + " but the header gives " +
                            std::to_string(channels) + " channels; the header is used");
-  rec.analog_per_frame = static_cast<int>(analog_per_frame);
+  return {per_frame, channels};
+}
 
-  const std::uint64_t word_bytes = float_storage ? 4 : 2;
-  const std::uint64_t frame_bytes = (4ull * points + header_analog_words) * word_bytes;
-
-  // Frame range candidates, in order of preference (c3d.org: TRIAL first, then POINT:FRAMES,
-  // then the header words 4-5).
+/// Frame range candidates, in order of preference (c3d.org: TRIAL first, then POINT:FRAMES,
+/// then the header words 4-5).
+std::vector<frame_range> frame_ranges(const byte_source& src, const header_words& h, const recording& rec) {
   std::vector<frame_range> ranges;
-  {
-    const parameter* start = rec.find_parameter("TRIAL", "ACTUAL_START_FIELD");
-    const parameter* stop = rec.find_parameter("TRIAL", "ACTUAL_END_FIELD");
-    if (start && stop && start->type == parameter_type::integer && stop->type == parameter_type::integer) {
-      const auto a = start->as_unsigned(), b = stop->as_unsigned();
-      if (a.size() >= 2 && b.size() >= 2) {
-        const std::uint64_t first = a[0] + (std::uint64_t(a[1]) << 16), last = b[0] + (std::uint64_t(b[1]) << 16);
-        if (last >= first) ranges.push_back({first, last - first + 1, "TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD"});
-      }
+  const parameter* start = rec.find_parameter("TRIAL", "ACTUAL_START_FIELD");
+  const parameter* stop = rec.find_parameter("TRIAL", "ACTUAL_END_FIELD");
+  if (start && stop && start->type == parameter_type::integer && stop->type == parameter_type::integer) {
+    const auto a = start->as_unsigned(), b = stop->as_unsigned();
+    if (a.size() >= 2 && b.size() >= 2) {
+      const std::uint64_t first = a[0] + (std::uint64_t(a[1]) << 16), last = b[0] + (std::uint64_t(b[1]) << 16);
+      if (last >= first) ranges.push_back({first, last - first + 1, "TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD"});
     }
-    if (const parameter* p = rec.find_parameter("POINT", "FRAMES"); p && !p->data.empty())
-      ranges.push_back({header_first, p->as_unsigned().front(), "POINT:FRAMES"});
-    if (header_last >= header_first) ranges.push_back({header_first, header_last - header_first + 1, "header words 4-5"});
   }
-  if (ranges.empty()) src.fail(6, "no frame count: header words 4-5 give first " + std::to_string(header_first) +
-                                      " > last " + std::to_string(header_last) + " and no POINT:FRAMES or TRIAL parameters");
+  if (const parameter* p = rec.find_parameter("POINT", "FRAMES"); p && !p->data.empty())
+    ranges.push_back({h.first, p->as_unsigned().front(), "POINT:FRAMES"});
+  if (h.last >= h.first) ranges.push_back({h.first, h.last - h.first + 1, "header words 4-5"});
+  if (ranges.empty())
+    src.fail(6, "no frame count: header words 4-5 give first " + std::to_string(h.first) + " > last " +
+                    std::to_string(h.last) + " and no POINT:FRAMES or TRIAL parameters");
+  return ranges;
+}
 
-  // Data-start candidates: the header word 9, then POINT:DATA_START (read unsigned). A candidate
-  // must lie after the start of the parameter section.
+struct data_section {
+  std::uint64_t offset = 0; ///< of the first frame
+  frame_range range;
+};
+
+/// Where the data section starts and how many frames it holds: the first data-start candidate
+/// (the header word 9, then POINT:DATA_START, read unsigned) after the parameter section from
+/// which the first frame range that fits the file fits. Warns when the candidates disagree.
+data_section locate_data(const byte_source& src, const header_words& h, const std::vector<frame_range>& ranges,
+                         std::uint64_t frame_bytes, recording& rec) {
   std::vector<std::pair<std::uint64_t, std::string>> starts;
-  starts.emplace_back(header_data_start, "header word 9");
+  starts.emplace_back(h.data_start, "header word 9");
   if (const parameter* p = rec.find_parameter("POINT", "DATA_START"); p && !p->data.empty())
     starts.emplace_back(p->as_unsigned().front(), "POINT:DATA_START");
   std::optional<std::pair<std::size_t, std::size_t>> chosen;
@@ -722,7 +743,7 @@ recording read_recording(byte_source& src, const data_reader& read_data) {
   bool any_valid_start = false;
   for (std::size_t s = 0; s < starts.size() && !chosen; ++s) {
     const std::uint64_t block = starts[s].first;
-    if (block <= parameter_block) continue;
+    if (block <= h.parameter_block) continue;
     const std::uint64_t offset = (block - 1) * block_bytes;
     if (!any_valid_start) first_valid_offset = offset;
     any_valid_start = true;
@@ -735,8 +756,8 @@ recording read_recording(byte_source& src, const data_reader& read_data) {
     }
   }
   if (!any_valid_start)
-    src.fail(16, "neither the header (block " + std::to_string(header_data_start) + ") nor POINT:DATA_START points to a data block after the parameter section (block " +
-                     std::to_string(parameter_block) + ")");
+    src.fail(16, "neither the header (block " + std::to_string(h.data_start) + ") nor POINT:DATA_START points to a data block after the parameter section (block " +
+                     std::to_string(h.parameter_block) + ")");
   if (!chosen) {
     const frame_range& r = ranges.front();
     const std::uint64_t room = first_valid_offset < src.size() ? src.size() - first_valid_offset : 0;
@@ -745,8 +766,8 @@ recording read_recording(byte_source& src, const data_reader& read_data) {
                                        ", with 0 points and 0 analog words per frame) runs past the end of the file: "
                                        "a frame without data counts as 1 byte, and " + std::to_string(room) +
                                        " bytes follow the data start (the file has " + std::to_string(src.size()) + " bytes)");
-    src.fail(first_valid_offset, "the data section (" + std::to_string(r.count) + " frames x " + std::to_string(points) +
-                                     " points and " + std::to_string(header_analog_words) + " analog words, " +
+    src.fail(first_valid_offset, "the data section (" + std::to_string(r.count) + " frames x " + std::to_string(h.points) +
+                                     " points and " + std::to_string(h.analog_words) + " analog words, " +
                                      std::to_string(frame_bytes) + " bytes per frame, from " + r.source + ") needs " +
                                      std::to_string(r.count * frame_bytes) + " bytes and runs past the end of the file (" +
                                      std::to_string(room) + " bytes follow the data start; the file has " +
@@ -759,29 +780,32 @@ recording read_recording(byte_source& src, const data_reader& read_data) {
                              ", " + starts[start_index].second + " says block " +
                              std::to_string(starts[start_index].first) + "; " + starts[start_index].second +
                              " is used (it is after the parameters and the data fits the file)");
-  const frame_range range = ranges[range_index];
+  const frame_range& range = ranges[range_index];
   for (std::size_t r = 0; r < ranges.size(); ++r)
     if (r != range_index && ranges[r].count != range.count)
       rec.warnings.push_back(ranges[r].source + " gives " + std::to_string(ranges[r].count) + " frames, " + range.source +
                              " gives " + std::to_string(range.count) + "; " + range.source + " is used");
-  const std::uint64_t data_offset = (starts[start_index].first - 1) * block_bytes;
-  const auto frames = static_cast<Eigen::Index>(range.count);
+  return {(starts[start_index].first - 1) * block_bytes, range};
+}
 
-  // Units.
-  rec.units = length_unit::millimetre;
+/// POINT:UNITS (millimetres when absent, empty or unknown, with a warning for unknown).
+length_unit point_units(recording& rec) {
   if (const parameter* p = rec.find_parameter("POINT", "UNITS"); p && p->type == parameter_type::character) {
     const std::string text = trim(p->as_string());
     if (!text.empty()) {
       try {
-        rec.units = parse_length_unit(text);
+        return parse_length_unit(text);
       } catch (const gapless::invalid_argument&) {
         rec.warnings.push_back("POINT:UNITS \"" + text + "\" is not a known length unit; millimetres assumed");
       }
     }
   }
-  const double mm_per_unit = millimetres_per(rec.units);
+  return length_unit::millimetre;
+}
 
-  // Labels and descriptions.
+/// The points' labels and descriptions (into `rec`, one per point), their names in the clip
+/// (`unique_names`) and their roles.
+std::pair<std::vector<std::string>, std::vector<point_role>> point_names(std::uint32_t points, recording& rec) {
   rec.labels = numbered_strings(rec.parameters, "POINT", "LABELS", points);
   if (rec.labels.size() < points && points > 0)
     rec.warnings.push_back("POINT:LABELS names " + std::to_string(rec.labels.size()) + " of " + std::to_string(points) +
@@ -789,26 +813,50 @@ recording read_recording(byte_source& src, const data_reader& read_data) {
   rec.labels.resize(points);
   rec.descriptions = numbered_strings(rec.parameters, "POINT", "DESCRIPTIONS", points);
   rec.descriptions.resize(points);
-  std::vector<std::string> names = unique_names(rec.labels, &rec.warnings);
-  const std::vector<point_role> roles = roles_of(rec.parameters, rec.labels);
+  auto names = unique_names(rec.labels, &rec.warnings);
+  return {std::move(names), roles_of(rec.parameters, rec.labels)};
+}
+
+/// The whole file, step by step as c3d.org lays it out: the header, the parameter section, the
+/// layout of a frame that they give, the labels, then the data section (which `read_data`
+/// decodes, from memory or from the file in chunks).
+recording read_recording(byte_source& src, const data_reader& read_data) {
+  recording rec;
+  const header_words h = read_header(src, rec);
+  parse_parameters(src, h.parameter_offset + 4, rec);
+
+  const float scale = point_scale(src, h, rec);
+  rec.point_scale = scale;
+  const bool float_storage = scale < 0;
+  if (const parameter* p = rec.find_parameter("POINT", "USED"); p && !p->data.empty() && p->as_unsigned().front() != h.points)
+    rec.warnings.push_back("POINT:USED is " + std::to_string(p->as_unsigned().front()) + " but the header says " +
+                           std::to_string(h.points) + " points; the header is used");
+  const float rate = point_rate(src, h, rec);
+  const analog_layout analog = analog_of(src, h, rate, rec);
+  rec.analog_per_frame = static_cast<int>(analog.per_frame);
+  const std::uint64_t frame_bytes = (4ull * h.points + h.analog_words) * (float_storage ? 4 : 2);
+  const data_section data = locate_data(src, h, frame_ranges(src, h, rec), frame_bytes, rec);
+
+  rec.units = point_units(rec);
+  auto [names, roles] = point_names(h.points, rec);
   // Positions are converted to mm; model outputs (angles, forces, ...) keep their own unit.
-  std::vector<double> unit_scale(points, mm_per_unit);
-  for (std::size_t m = 0; m < points; ++m)
+  std::vector<double> unit_scale(h.points, millimetres_per(rec.units));
+  for (std::size_t m = 0; m < h.points; ++m)
     if (!is_position(roles[m])) unit_scale[m] = 1.0;
 
-  // Data section.
-  const auto markers = static_cast<Eigen::Index>(points);
+  const auto frames = static_cast<Eigen::Index>(data.range.count);
+  const auto markers = static_cast<Eigen::Index>(h.points);
   Eigen::MatrixXd xyz(frames, 3 * markers);
   rec.residuals.resize(frames, markers);
   rec.camera_masks.resize(frames, markers);
-  rec.analog.resize(frames * static_cast<Eigen::Index>(analog_per_frame), static_cast<Eigen::Index>(channels));
+  rec.analog.resize(frames * static_cast<Eigen::Index>(analog.per_frame), static_cast<Eigen::Index>(analog.channels));
   const parameter* analog_format = rec.find_parameter("ANALOG", "FORMAT");
   const bool analog_unsigned = !float_storage && analog_format && trim(analog_format->as_string()) == "UNSIGNED";
-  read_data(data_layout{data_offset, frames, markers, analog_per_frame, channels, frame_bytes, float_storage,
-                        analog_unsigned, scale, abs_scale, unit_scale},
+  read_data(data_layout{data.offset, frames, markers, analog.per_frame, analog.channels, frame_bytes, float_storage,
+                        analog_unsigned, scale, std::fabs(scale), unit_scale},
             xyz, rec);
   rec.points = gapless::clip<double>(std::move(names), std::move(xyz),
-                                     time_base{double(rate), static_cast<long>(range.first)});
+                                     time_base{double(rate), static_cast<long>(data.range.first)});
   rec.points.set_roles(roles);
   return rec;
 }
@@ -1030,8 +1078,19 @@ struct file_start {
   std::uint64_t total = 0;       ///< the file's size: whole 512-byte blocks
 };
 
-/// Checks `rec` and encodes its header and parameters (throws as `write`).
-file_start encode_start(const recording& rec) {
+/// The first and last frame numbers written (the clip's; 0 for a negative first frame, which
+/// `check_writable` refuses).
+std::pair<std::uint64_t, std::uint64_t> written_frames(const recording& rec) {
+  const auto& c = rec.points;
+  const std::uint64_t first = c.first_frame() < 0 ? 0u : std::uint64_t(c.first_frame());
+  const std::uint64_t last = c.frames() > 0 ? first + std::uint64_t(c.frames()) - 1 : first;
+  return {first, last};
+}
+
+/// Throws, as `write` does, unless `rec` fits the format: residuals and camera masks the clip's
+/// size (or none), analog rows for every frame, at most 65 535 points and analog words per
+/// frame, frame numbers in 32 bits.
+void check_writable(const recording& rec) {
   const auto& c = rec.points;
   const Eigen::Index frames = c.frames(), markers = c.markers();
   const Eigen::Index channels = rec.analog.cols();
@@ -1057,17 +1116,24 @@ file_start encode_start(const recording& rec) {
     return "c3d::write: " + std::to_string(markers) + " points and " + std::to_string(channels * per_frame) +
            " analog words per frame; the header holds at most 65535 of each";
   });
-  const std::uint64_t first = c.first_frame() < 0 ? 0u : std::uint64_t(c.first_frame());
-  const std::uint64_t last = frames > 0 ? first + std::uint64_t(frames) - 1 : first;
+  const std::uint64_t last = written_frames(rec).second;
   detail::expects(c.first_frame() >= 0 && last <= 0xffffffffull, [&] {
     return "c3d::write: frames " + std::to_string(c.first_frame()) + ".." + std::to_string(last) +
            " do not fit C3D's unsigned 32-bit frame numbers";
   });
+}
 
+/// The parameters to write: the recording's, with what the new file needs updated (POINT:USED,
+/// SCALE, RATE, FRAMES, the TRIAL range, UNITS, LABELS and the model-output lists, DESCRIPTIONS,
+/// ANALOG:USED and RATE; POINT:DATA_START as 0, set once the size is known).
+parameter_set parameters_to_write(const recording& rec) {
+  const auto& c = rec.points;
+  const Eigen::Index frames = c.frames(), markers = c.markers();
+  const Eigen::Index channels = rec.analog.cols();
+  const auto per_frame = static_cast<Eigen::Index>(rec.analog_per_frame);
+  const std::uint64_t first = written_frames(rec).first, last = written_frames(rec).second;
   const float scale = written_scale(rec);
   const float rate = static_cast<float>(c.rate());
-
-  // Parameters: the recording's, with what the new file needs updated.
   parameter_set set{rec.groups, rec.parameters};
   set.set(parameter::from_integers("POINT", "USED", {word_of(std::uint64_t(markers))}, {}));
   set.set(parameter::from_floats("POINT", "SCALE", {-scale}, {}));
@@ -1132,27 +1198,16 @@ file_start encode_start(const recording& rec) {
     set.set(parameter::from_floats("ANALOG", "RATE", {static_cast<float>(c.rate() * double(per_frame))}, {}));
   set.set(parameter::from_integers("POINT", "DATA_START", {0}, {})); // the value is set once the size is known
 
-  std::vector<std::uint8_t> parameter_bytes = encode_parameters(set);
-  const std::uint64_t parameter_blocks = (4 + parameter_bytes.size() + block_bytes - 1) / block_bytes;
-  detail::expects(parameter_blocks <= 255, [&] {
-    return "c3d::write: the parameters need " + std::to_string(parameter_blocks) + " blocks; C3D allows 255";
-  });
-  const std::uint64_t data_start = 2 + parameter_blocks;
-  set.set(parameter::from_integers("POINT", "DATA_START", {word_of(data_start)}, {}));
-  parameter_bytes = encode_parameters(set); // same size: only a value changed
+  return set;
+}
 
-  const std::uint64_t frame_words = 4 * std::uint64_t(markers) + std::uint64_t(channels * per_frame);
-  // A frame without points or analog is written as one zero byte: the reader accepts no more
-  // frames than the bytes after the data start.
-  const std::uint64_t data_bytes = std::uint64_t(frames) * std::max<std::uint64_t>(frame_words * 4, 1);
-  const std::uint64_t total = ((data_start - 1) * block_bytes + data_bytes + block_bytes - 1) / block_bytes * block_bytes;
-  file_start start;
-  start.bytes.assign(static_cast<std::size_t>((data_start - 1) * block_bytes), std::byte{0});
-  start.frame_bytes = std::max<std::uint64_t>(frame_words * 4, 1);
-  start.total = total;
-  byte_sink out{start.bytes.data()};
-
-  // Header.
+/// The header section (block 1) of a file whose data starts at block `data_start`.
+void put_header(byte_sink out, const recording& rec, std::uint64_t first, std::uint64_t last, std::uint64_t data_start,
+                float scale) {
+  const auto& c = rec.points;
+  const Eigen::Index markers = c.markers(), channels = rec.analog.cols();
+  const auto per_frame = static_cast<Eigen::Index>(rec.analog_per_frame);
+  const float rate = static_cast<float>(c.rate());
   out.u8(0, 2);
   out.u8(1, data_format_key);
   out.u16(2, static_cast<std::uint16_t>(markers));
@@ -1175,7 +1230,10 @@ file_start encode_start(const recording& rec) {
     for (std::size_t k = 0; k < 4; ++k) out.u8(396 + 4 * e + k, static_cast<std::uint8_t>(label[k]));
   }
 
-  // Parameter section.
+}
+
+/// The parameter section (from block 2): its 4-byte header, then the encoded entries.
+void put_parameter_section(byte_sink out, std::uint64_t parameter_blocks, const std::vector<std::uint8_t>& parameter_bytes) {
   const std::size_t parameter_offset = block_bytes;
   out.u8(parameter_offset, 1);
   out.u8(parameter_offset + 1, data_format_key);
@@ -1183,6 +1241,41 @@ file_start encode_start(const recording& rec) {
   out.u8(parameter_offset + 3, static_cast<std::uint8_t>(processor_type::intel));
   for (std::size_t i = 0; i < parameter_bytes.size(); ++i) out.u8(parameter_offset + 4 + i, parameter_bytes[i]);
 
+}
+
+/// Checks `rec` and encodes its header and parameters (throws as `write`).
+file_start encode_start(const recording& rec) {
+  check_writable(rec);
+  const auto& c = rec.points;
+  const Eigen::Index frames = c.frames(), markers = c.markers();
+  const Eigen::Index channels = rec.analog.cols();
+  const auto per_frame = static_cast<Eigen::Index>(rec.analog_per_frame);
+  const std::uint64_t first = written_frames(rec).first, last = written_frames(rec).second;
+  const float scale = written_scale(rec);
+  parameter_set set = parameters_to_write(rec);
+
+  std::vector<std::uint8_t> parameter_bytes = encode_parameters(set);
+  const std::uint64_t parameter_blocks = (4 + parameter_bytes.size() + block_bytes - 1) / block_bytes;
+  detail::expects(parameter_blocks <= 255, [&] {
+    return "c3d::write: the parameters need " + std::to_string(parameter_blocks) + " blocks; C3D allows 255";
+  });
+  const std::uint64_t data_start = 2 + parameter_blocks;
+  set.set(parameter::from_integers("POINT", "DATA_START", {word_of(data_start)}, {}));
+  parameter_bytes = encode_parameters(set); // same size: only a value changed
+
+  const std::uint64_t frame_words = 4 * std::uint64_t(markers) + std::uint64_t(channels * per_frame);
+  // A frame without points or analog is written as one zero byte: the reader accepts no more
+  // frames than the bytes after the data start.
+  const std::uint64_t data_bytes = std::uint64_t(frames) * std::max<std::uint64_t>(frame_words * 4, 1);
+  const std::uint64_t total = ((data_start - 1) * block_bytes + data_bytes + block_bytes - 1) / block_bytes * block_bytes;
+  file_start start;
+  start.bytes.assign(static_cast<std::size_t>((data_start - 1) * block_bytes), std::byte{0});
+  start.frame_bytes = std::max<std::uint64_t>(frame_words * 4, 1);
+  start.total = total;
+  byte_sink out{start.bytes.data()};
+
+  put_header(out, rec, first, last, data_start, scale);
+  put_parameter_section(out, parameter_blocks, parameter_bytes);
   return start;
 }
 
