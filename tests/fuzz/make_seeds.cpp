@@ -181,6 +181,15 @@ void hostile(const std::filesystem::path& dir) {
     b.data.assign(4000 * 4, 0.0f);
     save(dir, "hostile_4000_identical_labels.c3d", b.bytes());
   }
+  { // 65 535 points without labels and no frames: a 1 KB file the long fuzz run found slow
+    // (15 s on a loaded machine, 1.3 s on an idle core under ASan: 65 535 names made, warned
+    // about, written and read back; linear, but the most work a 1 KB file can ask for)
+    file_builder b(intel, true);
+    b.points = 65535;
+    b.group("POINT", 1);
+    b.integers(1, "FRAMES", {0}, {});
+    save(dir, "hostile_65535_unlabelled_points_no_frames.c3d", b.bytes());
+  }
   { // 3000 LABELSn parts of one label each (joining them was quadratic)
     file_builder b(intel, true);
     b.points = 3000;
