@@ -1078,13 +1078,22 @@ struct file_start {
   std::uint64_t total = 0;       ///< the file's size: whole 512-byte blocks
 };
 
-/// The first and last frame numbers written (the clip's; 0 for a negative first frame, which
-/// `check_writable` refuses).
-std::pair<std::uint64_t, std::uint64_t> written_frames(const recording& rec) {
+/// What the file written for a recording holds: its frames, points, analog channels and
+/// samples per frame, the first and last frame numbers (0 for a negative first frame, which
+/// `check_writable` refuses) and the point scale.
+struct written_shape {
+  Eigen::Index frames = 0, markers = 0, channels = 0, per_frame = 0;
+  std::uint64_t first = 0, last = 0;
+  float scale = 1;
+};
+
+written_shape shape_of(const recording& rec) {
   const auto& c = rec.points;
-  const std::uint64_t first = c.first_frame() < 0 ? 0u : std::uint64_t(c.first_frame());
-  const std::uint64_t last = c.frames() > 0 ? first + std::uint64_t(c.frames()) - 1 : first;
-  return {first, last};
+  written_shape w{c.frames(), c.markers(), rec.analog.cols(), static_cast<Eigen::Index>(rec.analog_per_frame), 0, 0,
+                  written_scale(rec)};
+  w.first = c.first_frame() < 0 ? 0u : std::uint64_t(c.first_frame());
+  w.last = w.frames > 0 ? w.first + std::uint64_t(w.frames) - 1 : w.first;
+  return w;
 }
 
 /// Throws, as `write` does, unless `rec` fits the format: residuals and camera masks the clip's
@@ -1116,7 +1125,7 @@ void check_writable(const recording& rec) {
     return "c3d::write: " + std::to_string(markers) + " points and " + std::to_string(channels * per_frame) +
            " analog words per frame; the header holds at most 65535 of each";
   });
-  const std::uint64_t last = written_frames(rec).second;
+  const std::uint64_t last = shape_of(rec).last;
   detail::expects(c.first_frame() >= 0 && last <= 0xffffffffull, [&] {
     return "c3d::write: frames " + std::to_string(c.first_frame()) + ".." + std::to_string(last) +
            " do not fit C3D's unsigned 32-bit frame numbers";
@@ -1128,11 +1137,7 @@ void check_writable(const recording& rec) {
 /// ANALOG:USED and RATE; POINT:DATA_START as 0, set once the size is known).
 parameter_set parameters_to_write(const recording& rec) {
   const auto& c = rec.points;
-  const Eigen::Index frames = c.frames(), markers = c.markers();
-  const Eigen::Index channels = rec.analog.cols();
-  const auto per_frame = static_cast<Eigen::Index>(rec.analog_per_frame);
-  const std::uint64_t first = written_frames(rec).first, last = written_frames(rec).second;
-  const float scale = written_scale(rec);
+  const auto [frames, markers, channels, per_frame, first, last, scale] = shape_of(rec);
   const float rate = static_cast<float>(c.rate());
   parameter_set set{rec.groups, rec.parameters};
   set.set(parameter::from_integers("POINT", "USED", {word_of(std::uint64_t(markers))}, {}));
@@ -1246,12 +1251,7 @@ void put_parameter_section(byte_sink out, std::uint64_t parameter_blocks, const 
 /// Checks `rec` and encodes its header and parameters (throws as `write`).
 file_start encode_start(const recording& rec) {
   check_writable(rec);
-  const auto& c = rec.points;
-  const Eigen::Index frames = c.frames(), markers = c.markers();
-  const Eigen::Index channels = rec.analog.cols();
-  const auto per_frame = static_cast<Eigen::Index>(rec.analog_per_frame);
-  const std::uint64_t first = written_frames(rec).first, last = written_frames(rec).second;
-  const float scale = written_scale(rec);
+  const auto [frames, markers, channels, per_frame, first, last, scale] = shape_of(rec);
   parameter_set set = parameters_to_write(rec);
 
   std::vector<std::uint8_t> parameter_bytes = encode_parameters(set);
