@@ -707,13 +707,15 @@ TEST_CASE_TEMPLATE("any_transition and any_duration give the wrapped policy's se
   same(splice::minimum_jerk{}, splice::duration::distance_rate{});
   same(splice::rigid_projected<splice::arched<>>{}, splice::duration::distance_rate{});
   same(splice::cross_fade{}, splice::duration::fixed{9});
-  // A copy is independent of the policy it was made from.
-  splice::interpolated<interp::linear<double>> linear{.context_frames = 3};
-  const splice::any_transition<Real> copy = linear;
-  linear.context_frames = 0;
+  // A copy is independent of the policy it was made from (a spline's context changes it).
+  splice::interpolated<interp::cubic_spline<double>> spline{.context_frames = 3};
+  const splice::any_transition<Real> copy = spline;
+  spline.context_frames = 0;
   const auto a = splice::concatenate(signs, copy, splice::duration::fixed{12});
-  const auto b = splice::concatenate(signs, splice::interpolated<interp::linear<double>>{.context_frames = 3},
+  const auto b = splice::concatenate(signs, splice::interpolated<interp::cubic_spline<double>>{.context_frames = 3},
                                      splice::duration::fixed{12});
+  const auto changed = splice::concatenate(signs, spline, splice::duration::fixed{12});
   CHECK(testing::same_bits(a.clip, b.clip));
-  CHECK(copy.name == "linear");
+  CHECK_FALSE(testing::same_bits(a.clip, changed.clip)); // so the check above can tell them apart
+  CHECK(copy.name == splice::policy_name(spline));
 }
