@@ -61,7 +61,7 @@ void fill_clip(benchmark::State& state, Method method) {
   const auto& raw = gappy_clip();
   for (auto _ : state) {
     auto result = gapless::fill::fill_gaps(raw, method);
-    benchmark::DoNotOptimize(result.filled.data().data());
+    benchmark::DoNotOptimize(result.clip.data().data());
   }
   state.SetItemsProcessed(state.iterations() * raw.frames());
 }

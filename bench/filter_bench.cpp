@@ -40,7 +40,7 @@ void filtfilt_one_channel(benchmark::State& state) {
   const auto lowpass = gapless::filter::butterworth_lowpass<double>(4, 6.0, 100.0);
   const auto x = noisy_signal(100000, 1);
   for (auto _ : state) {
-    auto y = gapless::filter::filtfilt(lowpass, std::span<const double>(x), gapless::filter::padding::scipy{});
+    auto y = gapless::filter::filtfilt(std::span<const double>(x), lowpass, gapless::filter::padding::scipy{});
     benchmark::DoNotOptimize(y.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(x.size()));
@@ -52,7 +52,7 @@ void filtfilt_clip(benchmark::State& state) {
   const auto threads = static_cast<unsigned>(state.range(0));
   for (auto _ : state) {
     auto result = gapless::filter::filtfilt(c, lowpass, gapless::filter::padding::matlab{}, {.threads = threads});
-    benchmark::DoNotOptimize(result.filtered.data().data());
+    benchmark::DoNotOptimize(result.clip.data().data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(c.data().size()));
 }

@@ -74,7 +74,7 @@ TEST_CASE_TEMPLATE("clip filtfilt: every valid run on its own, gaps kept, short 
 
   // The run [230, 600) of marker 1 equals filtfilt of that run alone.
   const auto run = raw.channel_span(1, axis::y).subspan(230);
-  const auto expected = filter::filtfilt(lowpass, std::span<const Real>(run));
+  const auto expected = filter::filtfilt(std::span<const Real>(run), lowpass);
   const auto got = out.channel_span(1, axis::y).subspan(230);
   CHECK(std::memcmp(expected.data(), got.data(), expected.size() * sizeof(Real)) == 0);
 
@@ -101,8 +101,8 @@ TEST_CASE_TEMPLATE("clip filtfilt: two threads give the same bits as one", Real,
   const auto one = filter::filtfilt(raw, lowpass, filter::padding::scipy{}, {.threads = 1});
   const auto two = filter::filtfilt(raw, lowpass, filter::padding::scipy{}, {.threads = 2});
   const auto many = filter::filtfilt(raw, lowpass, filter::padding::scipy{}, {.threads = 16});
-  CHECK(bitwise_equal(one.filtered, two.filtered));
-  CHECK(bitwise_equal(one.filtered, many.filtered));
+  CHECK(bitwise_equal(one.clip, two.clip));
+  CHECK(bitwise_equal(one.clip, many.clip));
   CHECK(one.report.filtered_runs == two.report.filtered_runs);
 }
 
@@ -113,17 +113,17 @@ TEST_CASE_TEMPLATE("fill::bridged filtfilt: filtered across gaps, gaps put back"
   const auto lowpass = filter::butterworth_lowpass<Real>(4, 6.0, 100.0);
   const auto per_run = filter::filtfilt(raw, lowpass);
   const auto bridged = fill::bridged(raw, [&](const clip<Real>& c) { return filter::filtfilt(c, lowpass); }, 20);
-  CHECK(same_gaps(raw, bridged.filtered));
+  CHECK(same_gaps(raw, bridged.clip));
   CHECK(bridged.report.bridged_gaps == 1);
   CHECK(per_run.report.filtered_runs == 2 + 4); // marker 0: [0, 300) and [305, 500); [590, 600) is too short
   CHECK(per_run.report.skipped.size() == 1);
   // Next to the bridged gap the two differ (the filter saw across it); far away they agree.
-  CHECK(bridged.filtered.position(298, 0) != per_run.filtered.position(298, 0));
-  CHECK((bridged.filtered.position(100, 0) - per_run.filtered.position(100, 0)).norm() < Real(1e-3));
+  CHECK(bridged.clip.position(298, 0) != per_run.clip.position(298, 0));
+  CHECK((bridged.clip.position(100, 0) - per_run.clip.position(100, 0)).norm() < Real(1e-3));
   // Any method can bridge; a longer limit bridges the long gap too, and still puts it back.
   const auto wide = fill::bridged(raw, fill::channelwise<gapless::interp::pchip<Real>>{}, {.max_gap_frames = 100},
                                   [&](const clip<Real>& c) { return filter::filtfilt(c, lowpass); });
-  CHECK(same_gaps(raw, wide.filtered));
+  CHECK(same_gaps(raw, wide.clip));
   CHECK(wide.report.bridged_gaps == 2);
   CHECK(wide.report.filtered_runs == 5); // one run per marker
   CHECK(wide.report.skipped.empty());

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 using gapless::axis;
@@ -134,4 +136,63 @@ TEST_CASE_TEMPLATE("mean_distance and nearest_markers", Real, float, double) {
   CHECK(*gapless::mean_distance(c, 0, 2, 3) == doctest::Approx((0.0 + 3 + 6 + 9) / 4));
   CHECK(!gapless::mean_distance(c, 0, 3).has_value());
   CHECK(gapless::nearest_markers(c, 0) == std::vector<gapless::index_type>{2, 1});
+}
+
+TEST_CASE("validated blend: ranking, choice, weights and the mean") {
+  using gapless::blend_member;
+  const std::vector<double> mse{4.0, 1.0, std::numeric_limits<double>::infinity(), 1.0, 2.0};
+  std::vector<std::size_t> asked;
+  const auto all_make = [&](std::size_t k) { return asked.push_back(k), true; };
+  SUBCASE("the best `combine` by error, ties in list order, failed trials out") {
+    const auto chosen = gapless::choose_blend(mse.size(), mse, 3, 0.0, all_make);
+    REQUIRE(chosen.size() == 3);
+    CHECK(chosen[0].candidate == 1);
+    CHECK(chosen[1].candidate == 3);
+    CHECK(chosen[2].candidate == 4);
+    CHECK(asked == std::vector<std::size_t>{1, 3, 4}); // only the chosen are made
+    // weights ∝ 1 / mse, summing to 1: 1 : 1 : 0.5
+    CHECK(chosen[0].weight == doctest::Approx(0.4));
+    CHECK(chosen[1].weight == doctest::Approx(0.4));
+    CHECK(chosen[2].weight == doctest::Approx(0.2));
+    CHECK(chosen[2].mean_squared_error == 2.0);
+  }
+  SUBCASE("a candidate that cannot make its result hands its place to the next") {
+    const auto chosen = gapless::choose_blend(mse.size(), mse, 2, 0.0, [&](std::size_t k) { return k != 1; });
+    REQUIRE(chosen.size() == 2);
+    CHECK(chosen[0].candidate == 3);
+    CHECK(chosen[1].candidate == 4);
+  }
+  SUBCASE("the floor keeps an exact candidate from taking all the weight") {
+    const std::vector<double> exact{0.0, 1e-6};
+    const auto chosen = gapless::choose_blend(2, exact, 2, 1e-6, all_make);
+    REQUIRE(chosen.size() == 2);
+    CHECK(chosen[0].weight == doctest::Approx(2.0 / 3.0));
+  }
+  SUBCASE("without evidence: the first in list order that makes it, alone") {
+    const auto chosen = gapless::choose_blend(5, {}, 3, 1e-6, [&](std::size_t k) { return k >= 2; });
+    REQUIRE(chosen.size() == 1);
+    CHECK(chosen[0].candidate == 2);
+    CHECK(chosen[0].weight == 1.0);
+    CHECK(gapless::choose_blend(5, {}, 3, 1e-6, [](std::size_t) { return false; }).empty());
+  }
+  SUBCASE("nothing finite: nothing chosen") {
+    const std::vector<double> failed(3, std::numeric_limits<double>::infinity());
+    CHECK(gapless::choose_blend(3, failed, 2, 0.0, all_make).empty());
+  }
+  SUBCASE("the mean skips a member's undefined value and renormalises") {
+    const std::vector<blend_member> members{{0, 1.0, 0.5}, {1, 1.0, 0.25}, {2, 2.0, 0.25}};
+    const double values[] = {1.0, std::numeric_limits<double>::quiet_NaN(), 4.0};
+    CHECK(gapless::blended_value(members, [&](std::size_t i) { return values[i]; }) == doctest::Approx(2.0)); // (0.5 + 1) / 0.75
+    const double none[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()};
+    CHECK(std::isnan(gapless::blended_value(members, [&](std::size_t i) { return none[i]; })));
+  }
+  SUBCASE("for_each_candidate visits a tuple in order") {
+    std::string seen;
+    gapless::for_each_candidate(std::tuple{1, 'b', std::string("c")}, [&](std::size_t k, const auto& v) {
+      seen += std::to_string(k);
+      if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>) seen += v;
+    });
+    CHECK(seen == "012c");
+  }
 }

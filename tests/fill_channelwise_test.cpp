@@ -109,7 +109,7 @@ TEST_CASE_TEMPLATE("fill_gaps: linear fill is exact on a straight line", Real, f
   auto raw = c;
   cut(raw, 0, 10, 30);
   const auto result = fill_gaps(raw, channelwise<gapless::interp::linear<Real>>{});
-  CHECK(result.filled == c);
+  CHECK(result.clip == c);
 }
 
 TEST_CASE_TEMPLATE("fill_gaps: gaps longer than max_gap_frames stay NaN and are reported", Real, float, double) {
@@ -136,22 +136,22 @@ TEST_CASE_TEMPLATE("fill_gaps: edge policies", Real, float, double) {
   cut(raw, 0, 195, 200);
   using method = channelwise<gapless::interp::cubic_spline<Real>>;
 
-  const auto held = fill_gaps(raw, method{}, {.edges = edge_policy::hold}).filled;
+  const auto held = fill_gaps(raw, method{}, {.edges = edge_policy::hold}).clip;
   for (Index r = 0; r < 4; ++r) CHECK(held.position(r, 0) == raw.position(4, 0));
   for (Index r = 195; r < 200; ++r) CHECK(held.position(r, 0) == raw.position(194, 0));
 
   const auto extrapolated = fill_gaps(raw, method{}, {.edges = edge_policy::extrapolate});
-  CHECK(all_valid(extrapolated.filled, 0, 0, 200));
+  CHECK(all_valid(extrapolated.clip, 0, 0, 200));
   CHECK(extrapolated.report.left_gaps() == 0);
   // Damped (fill_options::extrapolation_damping_frames = τ): k frames out it lags the end
   // piece by about v·k²/(2τ) — under 1 mm here, where v is about 1 mm per frame.
-  for (Index r : {0, 199}) CHECK((extrapolated.filled.position(r, 0) - truth.position(r, 0)).norm() < Real(1.2));
-  CHECK(valid_samples_unchanged(raw, extrapolated.filled));
+  for (Index r : {0, 199}) CHECK((extrapolated.clip.position(r, 0) - truth.position(r, 0)).norm() < Real(1.2));
+  CHECK(valid_samples_unchanged(raw, extrapolated.clip));
 
   // max_gap_frames limits edge gaps too.
   const auto limited = fill_gaps(raw, method{}, {.max_gap_frames = 4, .edges = edge_policy::hold});
-  CHECK(all_valid(limited.filled, 0, 0, 4));
-  CHECK(all_gap(limited.filled, 0, 195, 200));
+  CHECK(all_valid(limited.clip, 0, 0, 4));
+  CHECK(all_gap(limited.clip, 0, 195, 200));
 }
 
 TEST_CASE_TEMPLATE("fill_gaps: markers without enough valid samples are left and reported", Real, float, double) {
@@ -175,14 +175,14 @@ TEST_CASE_TEMPLATE("fill_gaps: markers without enough valid samples are left and
   cut(sparse, 0, 1, 18);
   const auto q = fill_gaps(sparse, channelwise<gapless::interp::quintic_spline<Real>>{}, {.min_valid_samples = 0});
   CHECK(q.report.gaps[0].outcome == gap_outcome::too_few_valid_samples);
-  CHECK(all_gap(q.filled, 0, 1, 18));
+  CHECK(all_gap(q.clip, 0, 1, 18));
 }
 
 TEST_CASE_TEMPLATE("fill_gaps: a partly missing marker-frame keeps its valid coordinates", Real, float, double) {
   auto raw = smooth_clip<Real>(30);
   raw.data()(10, 1) = nan_v<Real>; // marker 0, y only
   const Real x_before = raw.data()(10, 0), z_before = raw.data()(10, 2);
-  const auto filled = fill_gaps(raw, channelwise<gapless::interp::pchip<Real>>{}).filled;
+  const auto filled = fill_gaps(raw, channelwise<gapless::interp::pchip<Real>>{}).clip;
   CHECK(filled.data()(10, 0) == x_before);
   CHECK(filled.data()(10, 2) == z_before);
   CHECK_FALSE(std::isnan(filled.data()(10, 1)));
@@ -200,8 +200,8 @@ TEST_CASE_TEMPLATE("fill_gaps: random gaps, every method, valid samples bit-iden
   namespace interp = gapless::interp;
   const auto check = [&](const auto& method) {
     const auto result = fill_gaps(raw, method, {.edges = edge_policy::extrapolate});
-    CHECK(valid_samples_unchanged(raw, result.filled));
-    CHECK(gapless::report_gaps(result.filled).total_missing() == 0);
+    CHECK(valid_samples_unchanged(raw, result.clip));
+    CHECK(gapless::report_gaps(result.clip).total_missing() == 0);
     CHECK(result.report.left_frames() == 0);
   };
   check(channelwise<interp::linear<Real>>{});
@@ -250,8 +250,8 @@ void check_window_matches_whole_range(const clip<Real>& raw, double relative_tol
   static_assert(gapless::fill::detail::locally_supported<F>);
   static_assert(!gapless::fill::detail::locally_supported<whole_range<F>>);
   const gapless::fill::fill_options o{.edges = edge_policy::extrapolate};
-  const auto windowed = fill_gaps(raw, channelwise<F>{}, o).filled;
-  const auto reference = fill_gaps(raw, channelwise<whole_range<F>>{}, o).filled;
+  const auto windowed = fill_gaps(raw, channelwise<F>{}, o).clip;
+  const auto reference = fill_gaps(raw, channelwise<whole_range<F>>{}, o).clip;
   INFO("method: ", F::name);
   if (relative_tolerance == 0) {
     CHECK(windowed == reference);

@@ -129,20 +129,20 @@ TEST_CASE_TEMPLATE("pattern fill follows the donor: Nexus's lin_F + D - lin_D", 
   cut(raw, 5, 100, 180); // FOLLOWER = A + an offset linear in time: exact with donor A
   cut(raw, 1, 250, 260);
   const auto filled = fill::fill_gaps(raw, fill::pattern{.donor = "A"});
-  CHECK(valid_samples_unchanged(raw, filled.filled));
-  CHECK(max_error(filled.filled, truth, 5, 100, 180) < tolerance<Real>());
+  CHECK(valid_samples_unchanged(raw, filled.clip));
+  CHECK(max_error(filled.clip, truth, 5, 100, 180) < tolerance<Real>());
   // The formula itself, at one row, for the gap of B (donor A).
   const index_type r = 255, b = 249, e = 260;
   const Real w = Real(r - b) / Real(e - b);
   const vec3<Real> lin_f = (1 - w) * raw.position(b, 1) + w * raw.position(e, 1);
   const vec3<Real> lin_d = (1 - w) * raw.position(b, 0) + w * raw.position(e, 0);
-  CHECK((filled.filled.position(r, 1) - (lin_f + raw.position(r, 0) - lin_d)).norm() < Real(tolerance<Real>()));
+  CHECK((filled.clip.position(r, 1) - (lin_f + raw.position(r, 0) - lin_d)).norm() < Real(tolerance<Real>()));
   CHECK(filled.report.filled_gaps() == 2);
   CHECK(filled.report.gaps[0].note == "donor A");
 
   // The automatic donor of FOLLOWER is A (its offset from A changes least).
   const auto automatic = fill::fill_gaps(raw, fill::pattern{});
-  CHECK(max_error(automatic.filled, truth, 5, 100, 180) < tolerance<Real>());
+  CHECK(max_error(automatic.clip, truth, 5, 100, 180) < tolerance<Real>());
   for (const auto& g : automatic.report.gaps)
     if (g.marker == "FOLLOWER") CHECK(g.note == "donor A");
 
@@ -150,8 +150,8 @@ TEST_CASE_TEMPLATE("pattern fill follows the donor: Nexus's lin_F + D - lin_D", 
   auto both = raw;
   cut(both, 0, 150, 151);
   const auto declined = fill::fill_gaps(both, fill::pattern{.donor = "A"});
-  CHECK(declined.filled.is_gap(120, 5));
-  CHECK(valid_samples_unchanged(both, declined.filled));
+  CHECK(declined.clip.is_gap(120, 5));
+  CHECK(valid_samples_unchanged(both, declined.clip));
   bool reported = false;
   for (const auto& g : declined.report.gaps)
     reported = reported || (g.marker == "FOLLOWER" && g.outcome == fill::gap_outcome::method_declined);
@@ -166,8 +166,8 @@ TEST_CASE_TEMPLATE("rigid-body fill rebuilds a marker of a turning body exactly"
   cut(raw, 3, 60, 260); // 2 s of D while the body turns by up to ±50°
   for (const auto& method : {fill::rigid_body{.donors = {"A", "B", "C"}}, fill::rigid_body{}}) {
     const auto filled = fill::fill_gaps(raw, method);
-    CHECK(valid_samples_unchanged(raw, filled.filled));
-    CHECK(max_error(filled.filled, truth, 3, 60, 260) < 10 * tolerance<Real>());
+    CHECK(valid_samples_unchanged(raw, filled.clip));
+    CHECK(max_error(filled.clip, truth, 3, 60, 260) < 10 * tolerance<Real>());
     REQUIRE(filled.report.gaps.size() == 1);
     CHECK(filled.report.gaps[0].outcome == fill::gap_outcome::filled);
   }
@@ -180,7 +180,7 @@ TEST_CASE_TEMPLATE("rigid-body fill rebuilds a marker of a turning body exactly"
   cut(edge, 2, 0, 50);
   CHECK(fill::fill_gaps(edge, fill::rigid_body{}).report.gaps[0].outcome == fill::gap_outcome::edge_left);
   const auto held = fill::fill_gaps(edge, fill::rigid_body{.donors = {"A", "B", "D"}}, {.edges = fill::edge_policy::hold});
-  CHECK(max_error(held.filled, truth, 2, 0, 50) < 10 * tolerance<Real>());
+  CHECK(max_error(held.clip, truth, 2, 0, 50) < 10 * tolerance<Real>());
 
   // A donor missing: declined. Too few donors: an error naming the count.
   auto gappy = raw;
@@ -188,7 +188,7 @@ TEST_CASE_TEMPLATE("rigid-body fill rebuilds a marker of a turning body exactly"
   const auto declined = fill::fill_gaps(gappy, fill::rigid_body{.donors = {"A", "B", "C"}});
   for (const auto& g : declined.report.gaps)
     if (g.marker == "D") CHECK(g.outcome == fill::gap_outcome::method_declined);
-  CHECK(declined.filled.is_gap(150, 3));
+  CHECK(declined.clip.is_gap(150, 3));
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::rigid_body{.donors = {"A", "B"}}),
                        doctest::Contains("2 donors given; a rigid body needs at least 3"), gapless::invalid_argument);
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::rigid_body{.donors = {"A", "B", "A"}}),
@@ -202,24 +202,24 @@ TEST_CASE_TEMPLATE("PCA fill rebuilds correlated markers, meets the gap ends, de
   cut(raw, 3, 200, 300);
   cut(raw, 5, 400, 420);
   const auto filled = fill::fill_gaps(raw, fill::pca{});
-  CHECK(valid_samples_unchanged(raw, filled.filled));
+  CHECK(valid_samples_unchanged(raw, filled.clip));
   CHECK(filled.report.filled_gaps() == 2);
   // The baseline as it is, unchecked: the plausibility check refuses some of its fills.
   const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{}, {.plausibility = {.check = false}});
-  const double pca_error = max_error(filled.filled, truth, 3, 200, 300);
-  CHECK(pca_error < 0.25 * max_error(linear.filled, truth, 3, 200, 300));
+  const double pca_error = max_error(filled.clip, truth, 3, 200, 300);
+  CHECK(pca_error < 0.25 * max_error(linear.clip, truth, 3, 200, 300));
   CHECK(pca_error < 15.0);
   // Continuous at the ends: the first and last filled rows are as close to their valid
   // neighbours as the true motion is.
   for (const auto& [in, out] : {std::pair<index_type, index_type>{200, 199}, {299, 300}}) {
-    const double step = double((filled.filled.position(in, 3) - filled.filled.position(out, 3)).norm());
+    const double step = double((filled.clip.position(in, 3) - filled.clip.position(out, 3)).norm());
     const double true_step = double((truth.position(in, 3) - truth.position(out, 3)).norm());
     CHECK(step < true_step + 2.0);
   }
   // Without blending, the paper's raw reconstruction: same interior shape, jumps at the ends.
   const auto paper = fill::fill_gaps(raw, fill::pca{.blend_ends = false});
-  CHECK(valid_samples_unchanged(raw, paper.filled));
-  CHECK(max_error(paper.filled, truth, 3, 200, 300) < 30.0);
+  CHECK(valid_samples_unchanged(raw, paper.clip));
+  CHECK(max_error(paper.clip, truth, 3, 200, 300) < 30.0);
 
   // No other marker to learn from (the only other one is missing at the same time, so R2
   // leaves it out): declined, reported, left NaN.
@@ -229,7 +229,7 @@ TEST_CASE_TEMPLATE("PCA fill rebuilds correlated markers, meets the gap ends, de
   const auto declined = fill::fill_gaps(hopeless, fill::pca{});
   CHECK(declined.report.filled_gaps() == 0);
   CHECK(declined.report.left_gaps() == static_cast<index_type>(declined.report.gaps.size()));
-  CHECK(valid_samples_unchanged(hopeless, declined.filled));
+  CHECK(valid_samples_unchanged(hopeless, declined.clip));
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::pca{.min_cumulative_sv = 1.5}),
                        doctest::Contains("0 < min_cumulative_sv <= 1"), gapless::invalid_argument);
 }
@@ -248,17 +248,17 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
   auto raw = truth;
   cut(raw, 4, 150, 350); // 2 s
   const auto exact = fill::fill_gaps(raw, fill::affine{.donors = {"A", "B", "C", "D"}, .ridge = 0});
-  CHECK(valid_samples_unchanged(raw, exact.filled));
-  CHECK(max_error(exact.filled, truth, 4, 150, 350) < 10 * tolerance<Real>());
+  CHECK(valid_samples_unchanged(raw, exact.clip));
+  CHECK(max_error(exact.clip, truth, 4, 150, 350) < 10 * tolerance<Real>());
   REQUIRE(exact.report.gaps.size() == 1);
   CHECK(exact.report.gaps[0].note == "donors A B C D");
   // Automatic donors include LOOSE, which gets no weight; the default ridge costs little.
   const auto automatic = fill::fill_gaps(raw, fill::affine{});
-  CHECK(valid_samples_unchanged(raw, automatic.filled));
-  CHECK(max_error(automatic.filled, truth, 4, 150, 350) < 0.5);
+  CHECK(valid_samples_unchanged(raw, automatic.clip));
+  CHECK(max_error(automatic.clip, truth, 4, 150, 350) < 0.5);
   // The baseline as it is, unchecked: the plausibility check refuses some of its fills.
   const auto linear = fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{}, {.plausibility = {.check = false}});
-  CHECK(max_error(automatic.filled, truth, 4, 150, 350) < 0.01 * max_error(linear.filled, truth, 4, 150, 350));
+  CHECK(max_error(automatic.clip, truth, 4, 150, 350) < 0.01 * max_error(linear.clip, truth, 4, 150, 350));
 
   // A nearby donor seen only next to the gap would leave too few training rows: passed over.
   clip<Real> sparse({"A", "B", "C", "D", "E", "LOOSE", "SPARSE"}, raw.frames(), {100.0, 1});
@@ -270,7 +270,7 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
   const auto passed_over = fill::fill_gaps(sparse, fill::affine{}, {.markers = {"E"}});
   REQUIRE(passed_over.report.filled_gaps() == 1);
   CHECK(passed_over.report.gaps[0].note.find("SPARSE") == std::string::npos);
-  CHECK(max_error(passed_over.filled, truth, 4, 150, 350) < 0.5);
+  CHECK(max_error(passed_over.clip, truth, 4, 150, 350) < 0.5);
 
   // A given donor missing in the gap: declined, NaN, reported. Bad donors: errors naming them.
   auto gappy = raw;
@@ -278,8 +278,8 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
   const auto declined = fill::fill_gaps(gappy, fill::affine{.donors = {"A", "B", "C", "D"}});
   for (const auto& g : declined.report.gaps)
     if (g.marker == "E") CHECK(g.outcome == fill::gap_outcome::method_declined);
-  CHECK(declined.filled.is_gap(250, 4));
-  CHECK(valid_samples_unchanged(gappy, declined.filled));
+  CHECK(declined.clip.is_gap(250, 4));
+  CHECK(valid_samples_unchanged(gappy, declined.clip));
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::affine{.donors = {"A", "Q"}}), doctest::Contains("donor \"Q\""),
                        gapless::invalid_argument);
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::affine{.donors = {"A", "B", "A"}}),
@@ -305,12 +305,12 @@ TEST_CASE_TEMPLATE("affine fill matches an independent NumPy least-squares fill"
   }
   cut(c, 0, golden::gap_begin, golden::gap_end);
   const auto filled = fill::fill_gaps(c, fill::affine{.donors = {"M1", "M2", "M3", "M4"}});
-  CHECK(valid_samples_unchanged(c, filled.filled));
+  CHECK(valid_samples_unchanged(c, filled.clip));
   const double tol = std::is_same_v<Real, float> ? 0.005 : 1e-8;
   double worst = 0;
   for (index_type r = golden::gap_begin; r < golden::gap_end; ++r)
     for (int a = 0; a < 3; ++a)
-      worst = std::max(worst, std::abs(double(filled.filled.position(r, 0)[a]) -
+      worst = std::max(worst, std::abs(double(filled.clip.position(r, 0)[a]) -
                                        golden::filled[3 * (r - golden::gap_begin) + a]));
   CHECK(worst < tol);
 }
@@ -322,12 +322,12 @@ TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recor
   cut(raw, 4, 100, 103); // LOOSE, a short gap: interpolation is right here
   cut(raw, 2, 0, 20);    // an edge gap, left under the default edge policy
   const auto filled = fill::fill_gaps(raw, fill::automatic{});
-  CHECK(valid_samples_unchanged(raw, filled.filled));
+  CHECK(valid_samples_unchanged(raw, filled.clip));
   CHECK(filled.report.filled_gaps() == 2);
-  CHECK(filled.filled.is_gap(10, 2));
+  CHECK(filled.clip.is_gap(10, 2));
   const auto spline = fill::fill_gaps(raw, fill::channelwise<gapless::interp::cubic_spline<Real>>{});
-  CHECK(max_error(filled.filled, truth, 3, 200, 300) < 0.01 * max_error(spline.filled, truth, 3, 200, 300));
-  CHECK(max_error(filled.filled, truth, 4, 100, 103) < 1.0);
+  CHECK(max_error(filled.clip, truth, 3, 200, 300) < 0.01 * max_error(spline.clip, truth, 3, 200, 300));
+  CHECK(max_error(filled.clip, truth, 4, 100, 103) < 1.0);
   for (const auto& g : filled.report.gaps) {
     CAPTURE(g.marker);
     if (g.outcome == fill::gap_outcome::filled) CHECK(!g.note.empty());
@@ -337,7 +337,7 @@ TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recor
   const auto best = fill::fill_gaps(raw, fill::automatic{.combine = 1});
   for (const auto& g : best.report.gaps)
     if (g.marker == "D") {
-      CHECK(g.note.rfind("rigid 1.00; expected error ", 0) == 0); // and the validation error it measured
+      CHECK(g.note.rfind("rigid body 1.00; expected error ", 0) == 0); // and the validation error it measured
       REQUIRE(g.expected_error_mm.has_value());
       CHECK(*g.expected_error_mm < 1e-2);
     }
@@ -346,9 +346,32 @@ TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recor
   for (index_type r = 1; r < lonely.frames(); ++r) lonely.set_gap(r, 0);
   const auto declined = fill::fill_gaps(lonely, fill::automatic{}, {.edges = fill::edge_policy::hold});
   CHECK(declined.report.filled_gaps() == 0);
-  CHECK(valid_samples_unchanged(lonely, declined.filled));
+  CHECK(valid_samples_unchanged(lonely, declined.clip));
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::automatic{.combine = 0}), doctest::Contains("combine = 0"),
                        gapless::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("auto fill scores its candidates where the real gap's donors are present; lists of candidates",
+                   Real, float, double) {
+  const auto truth = moving_body<Real>(600);
+  auto raw = truth;
+  cut(raw, 3, 300, 360); // D of the rigid body
+  for (index_type m : {0, 1, 2}) cut(raw, m, 200, 260); // its donors, where the nearest trial gap would go
+  const auto spline = fill::fill_gaps(raw, fill::channelwise<gapless::interp::cubic_spline<Real>>{});
+  const auto filled = fill::fill_gaps(raw, fill::automatic{});
+  CHECK(valid_samples_unchanged(raw, filled.clip));
+  CHECK(max_error(filled.clip, truth, 3, 300, 360) < 0.01 * max_error(spline.clip, truth, 3, 300, 360));
+  // The candidates are a list of types; the note names them by their own names.
+  const auto two = fill::fill_gaps(raw, fill::automatic_of<fill::rigid_body, fill::channelwise_of<gapless::interp::linear>>{});
+  const auto more = fill::fill_gaps(raw, fill::automatic_of<fill::channelwise_of<gapless::interp::linear>>{}.with(fill::rigid_body{}));
+  for (const auto* result : {&two, &more})
+    for (const auto& g : result->report.gaps)
+      if (g.marker == "D") {
+        CAPTURE(g.note);
+        CHECK(g.note.rfind("rigid body 1.00 + linear 0.00", 0) == 0); // exact, so it leads
+        CHECK(g.note.find("spline") == std::string::npos);
+      }
+  CHECK(max_error(two.clip, truth, 3, 300, 360) == doctest::Approx(max_error(more.clip, truth, 3, 300, 360)));
 }
 
 TEST_CASE_TEMPLATE("fill_options::markers fills only the named markers", Real, float, double) {
@@ -356,8 +379,8 @@ TEST_CASE_TEMPLATE("fill_options::markers fills only the named markers", Real, f
   cut(raw, 3, 60, 80);
   cut(raw, 5, 60, 80);
   const auto only = fill::fill_gaps(raw, fill::rigid_body{}, {.markers = {"D"}});
-  CHECK(!only.filled.is_gap(70, 3));
-  CHECK(only.filled.is_gap(70, 5));
+  CHECK(!only.clip.is_gap(70, 3));
+  CHECK(only.clip.is_gap(70, 5));
   CHECK(only.report.gaps.size() == 1);
   CHECK_THROWS_WITH_AS((void)fill::fill_gaps(raw, fill::channelwise<gapless::interp::linear<Real>>{}, {.markers = {"Q"}}),
                        doctest::Contains("marker \"Q\" to fill is not a marker"), gapless::invalid_argument);
@@ -375,13 +398,13 @@ TEST_CASE_TEMPLATE("a gap whose rebuild is not finite is declined, not reported 
   auto infinite = raw;
   infinite.data()(42, 3 * 0 + 1) = std::numeric_limits<Real>::infinity();
   const auto check = [](const clip<Real>& in, const fill::fill_result<Real>& out) {
-    CHECK(valid_samples_unchanged(in, out.filled));
+    CHECK(valid_samples_unchanged(in, out.clip));
     REQUIRE(out.report.gaps.size() == 1);
     const auto& g = out.report.gaps[0];
     for (index_type r = g.gap.begin; r < g.gap.end; ++r) {
       INFO("row " << r << ": " << fill::to_string(g.outcome));
-      if (g.outcome == fill::gap_outcome::filled) CHECK(out.filled.position(r, 3).allFinite());
-      else CHECK(out.filled.is_gap(r, 3));
+      if (g.outcome == fill::gap_outcome::filled) CHECK(out.clip.position(r, 3).allFinite());
+      else CHECK(out.clip.is_gap(r, 3));
     }
   };
   check(huge, fill::fill_gaps(huge, fill::rigid_body{.donors = {"A", "B", "C"}}));
@@ -415,8 +438,8 @@ TEST_CASE("multi-marker and auto fills beat linear interpolation on long gaps in
       const fill::fill_options only{.markers = {truth.marker_name(m)}};
       const auto error = [&](const auto& method) {
         const auto r = fill::fill_gaps(raw, method, only);
-        CHECK(valid_samples_unchanged(raw, r.filled));
-        return r.filled.is_gap(b, m) ? 1e9 : max_error(r.filled, truth, m, b, b + len);
+        CHECK(valid_samples_unchanged(raw, r.clip));
+        return r.clip.is_gap(b, m) ? 1e9 : max_error(r.clip, truth, m, b, b + len);
       };
       linear += error(fill::channelwise<gapless::interp::linear<double>>{});
       rigid += error(fill::rigid_body{});

@@ -71,6 +71,61 @@ std::vector<Real> noise(std::size_t n, unsigned seed, double mean = 0.0) {
   return x;
 }
 
+// Data first, then the filter, then the options (docs/design/decisions.md, "One order, one
+// shape"). The filter-first order of earlier versions must fail to compile, not find another
+// overload; each check beside its data-first twin, so that a typo cannot make both false.
+template <class Real>
+concept filter_first_filtfilt = requires(const filter::sos<Real>& f, const std::vector<Real>& v, std::span<const Real> x) {
+  filter::filtfilt(f, v);
+  filter::filtfilt(f, x, padding::scipy{});
+};
+template <class Real>
+concept data_first_filtfilt = requires(const filter::sos<Real>& f, const std::vector<Real>& v, std::span<const Real> x) {
+  filter::filtfilt(v, f);
+  filter::filtfilt(x, f, padding::scipy{});
+};
+template <class Real>
+concept filter_first_in_place = requires(const filter::sos<Real>& f, std::span<Real> x, filter::sos_state<Real>& z) {
+  filter::filtfilt_in_place(f, x);
+  filter::sosfilt_in_place(f, x, z);
+};
+template <class Real>
+concept data_first_in_place = requires(const filter::sos<Real>& f, std::span<Real> x, filter::sos_state<Real>& z) {
+  filter::filtfilt_in_place(x, f);
+  filter::sosfilt_in_place(x, f, z);
+};
+template <class Real>
+concept filter_first_sosfilt = requires(const filter::sos<Real>& f, const std::vector<Real>& v, std::span<const Real> x,
+                                        filter::sos_state<Real>& z) {
+  filter::sosfilt(f, v);
+  filter::sosfilt(f, x, z);
+};
+template <class Real>
+concept data_first_sosfilt = requires(const filter::sos<Real>& f, const std::vector<Real>& v, std::span<const Real> x,
+                                      filter::sos_state<Real>& z) {
+  filter::sosfilt(v, f);
+  filter::sosfilt(x, f, z);
+};
+template <class Real>
+concept filter_first_many = requires(const filter::sos<Real>& f, std::span<const std::span<Real>> channels) {
+  filter::filtfilt_many(f, channels);
+};
+template <class Real>
+concept filter_first_many_outputs = requires(const filter::sos<Real>& f, std::span<const std::span<const Real>> in,
+                                             std::span<const std::span<Real>> out) {
+  filter::filtfilt_many(f, in, out, padding::scipy{});
+};
+template <class Real>
+concept data_first_many = requires(const filter::sos<Real>& f, std::span<const std::span<Real>> channels,
+                                   std::span<const std::span<const Real>> in, std::span<const std::span<Real>> out) {
+  filter::filtfilt_many(channels, f);
+  filter::filtfilt_many(in, out, f, padding::scipy{});
+};
+static_assert(data_first_filtfilt<double> && data_first_in_place<double> && data_first_sosfilt<double> &&
+              data_first_many<double> && data_first_many<float>);
+static_assert(!filter_first_filtfilt<double> && !filter_first_in_place<double> && !filter_first_sosfilt<double> &&
+              !filter_first_many<double> && !filter_first_many_outputs<double> && !filter_first_filtfilt<float>);
+
 } // namespace
 
 TEST_CASE_TEMPLATE("sosfilt, sosfilt_zi and filtfilt equal SciPy and Octave on the golden signal", Real, float,
@@ -90,9 +145,9 @@ TEST_CASE_TEMPLATE("sosfilt, sosfilt_zi and filtfilt equal SciPy and Octave on t
       CHECK(std::abs(double(zi[s][1]) - g.zi[2 * s + 1]) <= tol * std::max(1.0, std::abs(g.zi[2 * s + 1])));
     }
 
-    const auto one_pass = filter::sosfilt(f, x);
+    const auto one_pass = filter::sosfilt(x, f);
     auto state = zi.scaled(x[0]);
-    const auto from_steady = filter::sosfilt(f, x, state);
+    const auto from_steady = filter::sosfilt(x, f, state);
     const double d_pass = difference(one_pass, g.sosfilt), d_steady = difference(from_steady, g.sosfilt_x0);
     CHECK(d_pass <= tol);
     CHECK(d_steady <= tol);
@@ -101,12 +156,12 @@ TEST_CASE_TEMPLATE("sosfilt, sosfilt_zi and filtfilt equal SciPy and Octave on t
       CHECK(std::abs(double(state[s][1]) - g.zf[2 * s + 1]) <= tol * 100.0);
     }
 
-    const auto scipy = filter::filtfilt(f, x, padding::scipy{});
-    const auto matlab = filter::filtfilt(f, x, padding::matlab{});
-    const auto by_length = filter::filtfilt(f, x, padding::odd{.length = 3 * f.order()});
-    const auto even = filter::filtfilt(f, x, padding::even{.length = 20});
-    const auto constant = filter::filtfilt(f, x, padding::constant{.length = 7});
-    const auto none = filter::filtfilt(f, x, padding::none{});
+    const auto scipy = filter::filtfilt(x, f, padding::scipy{});
+    const auto matlab = filter::filtfilt(x, f, padding::matlab{});
+    const auto by_length = filter::filtfilt(x, f, padding::odd{.length = 3 * f.order()});
+    const auto even = filter::filtfilt(x, f, padding::even{.length = 20});
+    const auto constant = filter::filtfilt(x, f, padding::constant{.length = 7});
+    const auto none = filter::filtfilt(x, f, padding::none{});
     const double d[] = {difference(scipy, g.scipy),     difference(matlab, g.padlen_3n),
                         difference(by_length, g.padlen_3n), difference(even, g.even_20),
                         difference(constant, g.constant_7), difference(none, g.no_pad)};
@@ -141,26 +196,26 @@ TEST_CASE_TEMPLATE("sosfilt, sosfilt_zi and filtfilt equal SciPy and Octave on t
 TEST_CASE_TEMPLATE("sosfilt: blocks with a carried state equal one pass; reset is idempotent", Real, float, double) {
   const auto f = filter::butterworth_lowpass<Real>(6, 8.0, 100.0);
   const auto x = noise<Real>(500, 7, 3.0);
-  const auto whole = filter::sosfilt(f, x);
+  const auto whole = filter::sosfilt(x, f);
 
   filter::sos_state<Real> state(f);
   std::vector<Real> blocks(x.begin(), x.end());
   auto span = std::span<Real>(blocks);
-  filter::sosfilt_in_place(f, span.first(123), state);
-  filter::sosfilt_in_place(f, span.subspan(123, 200), state);
-  filter::sosfilt_in_place(f, span.subspan(323), state);
+  filter::sosfilt_in_place(span.first(123), f, state);
+  filter::sosfilt_in_place(span.subspan(123, 200), f, state);
+  filter::sosfilt_in_place(span.subspan(323), f, state);
   CHECK(blocks == whole);
 
   // After reset the state filters like a new one, and resetting twice changes nothing more.
   state.reset();
-  const auto again = filter::sosfilt(f, x, state);
+  const auto again = filter::sosfilt(x, f, state);
   CHECK(again == whole);
   state.reset();
   const auto reset_once = state;
   state.reset();
   CHECK(state == reset_once);
   CHECK(state == filter::sos_state<Real>(f));
-  CHECK(filter::sosfilt(f, x, state) == whole);
+  CHECK(filter::sosfilt(x, f, state) == whole);
 }
 
 TEST_CASE_TEMPLATE("sosfilt_zi: a constant input starting from zi·c stays in steady state", Real, float, double) {
@@ -174,7 +229,7 @@ TEST_CASE_TEMPLATE("sosfilt_zi: a constant input starting from zi·c stays in st
       const std::vector<Real> x(64, c);
       const auto zi = filter::sosfilt_zi(f);
       auto state = zi.scaled(c);
-      const auto y = filter::sosfilt(f, x, state);
+      const auto y = filter::sosfilt(x, f, state);
       const double expected = double(c) * f.dc_gain();
       for (Real v : y) CHECK(std::abs(double(v) - expected) <= tol * 250.5);
       for (std::size_t s = 0; s < f.size(); ++s) {
@@ -191,7 +246,7 @@ TEST_CASE_TEMPLATE("sosfilt: the impulse response decays", Real, float, double) 
                         filter::butterworth_bandstop<Real>(10, 20.0, 30.0, 250.0)}) {
     std::vector<Real> impulse(3000, Real(0));
     impulse[0] = Real(1);
-    const auto h = filter::sosfilt(f, impulse);
+    const auto h = filter::sosfilt(impulse, f);
     double head = 0.0, tail = 0.0;
     for (std::size_t i = 0; i < 300; ++i) head = std::max(head, std::abs(double(h[i])));
     for (std::size_t i = 2500; i < h.size(); ++i) tail = std::max(tail, std::abs(double(h[i])));
@@ -220,9 +275,9 @@ TEST_CASE_TEMPLATE("filtfilt: zero phase (cross-correlation of input and output 
     }
     return best;
   };
-  CHECK(peak_lag(filter::filtfilt(f, x, padding::matlab{})) == 0);
-  CHECK(peak_lag(filter::filtfilt(f, x, padding::scipy{})) == 0);
-  CHECK(peak_lag(filter::sosfilt(f, x)) > 0); // one pass lags: the check can tell
+  CHECK(peak_lag(filter::filtfilt(x, f, padding::matlab{})) == 0);
+  CHECK(peak_lag(filter::filtfilt(x, f, padding::scipy{})) == 0);
+  CHECK(peak_lag(filter::sosfilt(x, f)) > 0); // one pass lags: the check can tell
 }
 
 TEST_CASE_TEMPLATE("filtfilt: DC passes unchanged; in-place equals the copy", Real, float, double) {
@@ -232,14 +287,14 @@ TEST_CASE_TEMPLATE("filtfilt: DC passes unchanged; in-place equals the copy", Re
   for (const filter::padding_policy p : std::vector<filter::padding_policy>{
            padding::matlab{}, padding::scipy{}, padding::odd{.length = 30}, padding::even{.length = 30},
            padding::constant{.length = 30}, padding::none{}}) {
-    const auto y = filter::filtfilt(f, flat, p);
+    const auto y = filter::filtfilt(flat, f, p);
     REQUIRE(y.size() == flat.size());
     for (Real v : y) CHECK(std::abs(double(v) - 1234.5) <= tol * 1234.5);
   }
   const auto x = noise<Real>(400, 11, 50.0);
   auto in_place = x;
-  filter::filtfilt_in_place(f, std::span<Real>(in_place), padding::scipy{});
-  CHECK(in_place == filter::filtfilt(f, x, padding::scipy{}));
+  filter::filtfilt_in_place(std::span<Real>(in_place), f, padding::scipy{});
+  CHECK(in_place == filter::filtfilt(x, f, padding::scipy{}));
 }
 
 TEST_CASE_TEMPLATE("filtfilt_many equals filtfilt channel by channel, bit for bit", Real, float, double) {
@@ -258,16 +313,16 @@ TEST_CASE_TEMPLATE("filtfilt_many equals filtfilt channel by channel, bit for bi
         auto copy = data;
         std::vector<std::span<Real>> spans;
         for (auto& v : copy) spans.emplace_back(v);
-        filter::filtfilt_many(f, std::span<const std::span<Real>>(spans), p);
+        filter::filtfilt_many(std::span<const std::span<Real>>(spans), f, p);
         bool identical = true;
-        for (std::size_t c = 0; c < channels; ++c) identical = identical && copy[c] == filter::filtfilt(f, data[c], p);
+        for (std::size_t c = 0; c < channels; ++c) identical = identical && copy[c] == filter::filtfilt(data[c], f, p);
         CHECK(identical);
       }
     }
   }
   std::vector<std::span<Real>> none;
-  CHECK_NOTHROW(filter::filtfilt_many(filter::butterworth_lowpass<Real>(4, 6.0, 100.0),
-                                      std::span<const std::span<Real>>(none)));
+  CHECK_NOTHROW(filter::filtfilt_many(std::span<const std::span<Real>>(none),
+                                      filter::butterworth_lowpass<Real>(4, 6.0, 100.0)));
 }
 
 TEST_CASE_TEMPLATE("filtfilt_many into separate outputs leaves the inputs and equals in place", Real, float, double) {
@@ -281,13 +336,13 @@ TEST_CASE_TEMPLATE("filtfilt_many into separate outputs leaves the inputs and eq
     in.emplace_back(data[c]);
     out.emplace_back(outputs[c]);
   }
-  filter::filtfilt_many(f, std::span<const std::span<const Real>>(in), std::span<const std::span<Real>>(out), padding::scipy{});
+  filter::filtfilt_many(std::span<const std::span<const Real>>(in), std::span<const std::span<Real>>(out), f, padding::scipy{});
   CHECK(data == original);
   for (auto& v : data) self.emplace_back(v);
-  filter::filtfilt_many(f, std::span<const std::span<Real>>(self), padding::scipy{});
+  filter::filtfilt_many(std::span<const std::span<Real>>(self), f, padding::scipy{});
   CHECK(outputs == data);
   out.pop_back();
-  CHECK_THROWS_WITH_AS(filter::filtfilt_many(f, std::span<const std::span<const Real>>(in), std::span<const std::span<Real>>(out)),
+  CHECK_THROWS_WITH_AS(filter::filtfilt_many(std::span<const std::span<const Real>>(in), std::span<const std::span<Real>>(out), f),
                        doctest::Contains("21 inputs but 20 outputs"), gapless::invalid_argument);
 }
 
@@ -308,25 +363,25 @@ TEST_CASE_TEMPLATE("filtfilt: pad lengths, minimum lengths and too-short signals
   CHECK(filter::minimum_length(even_order, padding::none{}) == 1);
 
   const auto x = noise<Real>(13, 3);
-  CHECK(filter::filtfilt(even_order, x, padding::matlab{}).size() == 13);
-  CHECK_THROWS_WITH_AS((void)filter::filtfilt(even_order, x, padding::scipy{}),
+  CHECK(filter::filtfilt(x, even_order, padding::matlab{}).size() == 13);
+  CHECK_THROWS_WITH_AS((void)filter::filtfilt(x, even_order, padding::scipy{}),
                        doctest::Contains("a signal of 13 samples is too short for padding::scipy with 15 padded "
                                          "samples per end; it needs at least 16 samples"),
                        gapless::invalid_argument);
   const std::vector<Real> short_x(x.begin(), x.begin() + 12);
-  CHECK_THROWS_WITH_AS((void)filter::filtfilt(even_order, short_x, padding::matlab{}),
+  CHECK_THROWS_WITH_AS((void)filter::filtfilt(short_x, even_order, padding::matlab{}),
                        doctest::Contains("a signal of 12 samples is too short for padding::matlab with 12"),
                        gapless::invalid_argument);
-  CHECK_THROWS_AS((void)filter::filtfilt(even_order, std::vector<Real>{}, padding::none{}), gapless::invalid_argument);
-  CHECK(filter::filtfilt(even_order, std::vector<Real>{Real(2)}, padding::none{}).size() == 1);
+  CHECK_THROWS_AS((void)filter::filtfilt(std::vector<Real>{}, even_order, padding::none{}), gapless::invalid_argument);
+  CHECK(filter::filtfilt(std::vector<Real>{Real(2)}, even_order, padding::none{}).size() == 1);
 
   std::vector<Real> a(20, Real(1)), b(21, Real(1));
   std::vector<std::span<Real>> spans{std::span<Real>(a), std::span<Real>(b)};
-  CHECK_THROWS_WITH_AS(filter::filtfilt_many(even_order, std::span<const std::span<Real>>(spans)),
+  CHECK_THROWS_WITH_AS(filter::filtfilt_many(std::span<const std::span<Real>>(spans), even_order),
                        doctest::Contains("channel 1 has 21 input and 21 output samples but channel 0 has 20"), gapless::invalid_argument);
 
   filter::sos_state<Real> wrong(1);
-  CHECK_THROWS_WITH_AS((void)filter::sosfilt(even_order, x, wrong),
+  CHECK_THROWS_WITH_AS((void)filter::sosfilt(x, even_order, wrong),
                        doctest::Contains("the state has 1 sections but the filter has 2"), gapless::invalid_argument);
   CHECK_THROWS_WITH_AS(filter::sos_state<Real>(11), doctest::Contains("needs 1 to 10 sections, got 11"),
                        gapless::invalid_argument);

@@ -87,9 +87,9 @@ TEST_CASE_TEMPLATE("virtual markers ride on their donors", Real, float, double) 
   const double tol = std::is_same_v<Real, float> ? 0.05 : 1e-8;
   // T10 moving with CLAV: a fixed offset in room axes.
   const auto t10 = fill::add_virtual_marker(c, {.name = "T10", .donors = {"CLAV"}, .offset = Eigen::Vector3d(-120, 0, -300)});
-  CHECK(t10.with_marker.markers() == c.markers() + 1);
-  CHECK(t10.missing_rows == 0);
-  CHECK((t10.with_marker.position(77, 6) - (c.position(77, 2) + Eigen::Matrix<Real, 3, 1>(-120, 0, -300))).norm() < Real(tol));
+  CHECK(t10.clip.markers() == c.markers() + 1);
+  CHECK(t10.report.missing_rows == 0);
+  CHECK((t10.clip.position(77, 6) - (c.position(77, 2) + Eigen::Matrix<Real, 3, 1>(-120, 0, -300))).norm() < Real(tol));
   // A hip marker on the rigid trunk from its position at a reference row: it then moves
   // exactly as a trunk point (compare with the trunk's own motion).
   const index_type ref = 40;
@@ -99,22 +99,22 @@ TEST_CASE_TEMPLATE("virtual markers ride on their donors", Real, float, double) 
   for (const index_type r : {index_type(0), index_type(150), index_type(299)}) {
     // The distances to every trunk marker are those at the reference row.
     for (index_type d = 2; d < 6; ++d)
-      CHECK(double((hip.with_marker.position(r, 6) - c.position(r, d)).norm()) ==
+      CHECK(double((hip.clip.position(r, 6) - c.position(r, d)).norm()) ==
             doctest::Approx((lasi_at_ref - c.position(ref, d).template cast<double>()).norm()).epsilon(1e-5));
   }
-  CHECK((hip.with_marker.position(ref, 6).template cast<double>() - lasi_at_ref).norm() < tol);
+  CHECK((hip.clip.position(ref, 6).template cast<double>() - lasi_at_ref).norm() < tol);
   // The same marker by an offset in the three-donor frame: origin CLAV, x toward LSHO.
   const auto frame = fill::detail::donor_frame(c, std::vector<index_type>{2, 3, 4}, ref);
   REQUIRE(frame.has_value());
   const Eigen::Vector3d local = frame->inverse()(lasi_at_ref.cast<Real>()).template cast<double>();
   const auto by_offset = fill::add_virtual_marker(c, {.name = "LASI", .donors = {"CLAV", "LSHO", "RSHO"}, .offset = local});
-  CHECK((by_offset.with_marker.position(200, 6) - hip.with_marker.position(200, 6)).norm() < Real(10 * tol));
+  CHECK((by_offset.clip.position(200, 6) - hip.clip.position(200, 6)).norm() < Real(10 * tol));
   // A donor missing: that row is a gap, counted.
   c.set_gap(100, 3);
   const auto gappy = fill::add_virtual_marker(c, {.name = "LASI", .donors = {"CLAV", "LSHO", "RSHO"}, .offset = local});
-  CHECK(gappy.with_marker.is_gap(100, 6));
-  CHECK(gappy.missing_rows == 1);
-  CHECK(gapless::testing::valid_samples_unchanged(c, gappy.with_marker.select_markers(c.marker_names())));
+  CHECK(gappy.clip.is_gap(100, 6));
+  CHECK(gappy.report.missing_rows == 1);
+  CHECK(gapless::testing::valid_samples_unchanged(c, gappy.clip.select_markers(c.marker_names())));
   // Bad requests.
   CHECK_THROWS_WITH_AS((void)fill::add_virtual_marker(c, {.name = "CLAV", .donors = {"STRN"}, .offset = Eigen::Vector3d::Zero()}),
                        doctest::Contains("already a marker"), gapless::invalid_argument);

@@ -308,7 +308,7 @@ TEST_CASE_TEMPLATE("remove_spikes: fast movement is kept, spikes are replaced by
   const std::vector<std::size_t> at{2, 97, 250, 251 + 40, 597};
   for (std::size_t j = 0; j < at.size(); ++j) x[at[j]] += Real(j % 2 ? -20 : 20);
   const auto r = filter::remove_spikes(std::span<const Real>(x));
-  CHECK(r.spikes == std::vector<Index>{2, 97, 250, 291, 597});
+  CHECK(r.replaced == std::vector<Index>{2, 97, 250, 291, 597});
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (std::find(at.begin(), at.end(), i) == at.end())
       CHECK(same_bits(r.filtered[i], x[i]));

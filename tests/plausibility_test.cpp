@@ -49,7 +49,7 @@ fill::fill_result<Real> hand_fill(clip<Real>& raw, index_type m, index_type begi
   for (index_type r = begin; r < end; ++r) raw.set_gap(r, m);
   const gap_kind kind = end == raw.frames() ? gap_kind::trailing : begin == 0 ? gap_kind::leading : gap_kind::interior;
   fill::fill_result<Real> result{raw, {"by hand", {}}};
-  for (index_type r = begin; r < end; ++r) result.filled.set_position(r, m, path(r).template cast<Real>());
+  for (index_type r = begin; r < end; ++r) result.clip.set_position(r, m, path(r).template cast<Real>());
   result.report.gaps.push_back({raw.marker_name(m), m, gap{begin, end, kind}, fill::gap_outcome::filled});
   return result;
 }
@@ -65,11 +65,11 @@ TEST_CASE_TEMPLATE("plausibility: a fill that follows the marker passes, untouch
   const auto full = pair<Real>();
   auto raw = full;
   auto result = hand_fill(raw, 1, 300, 340, [&](index_type r) { return truth(full, r, 1); });
-  const auto before = result.filled;
+  const auto before = result.clip;
   fill::check_plausibility(raw, result);
   CHECK(result.report.gaps[0].outcome == fill::gap_outcome::filled);
   CHECK(result.report.gaps[0].implausibility.empty());
-  CHECK(result.filled == before);
+  CHECK(result.clip == before);
 }
 
 TEST_CASE_TEMPLATE("plausibility: too fast, left as a gap with the numbers", Real, float, double) {
@@ -84,8 +84,8 @@ TEST_CASE_TEMPLATE("plausibility: too fast, left as a gap with the numbers", Rea
   CHECK(g.outcome == fill::gap_outcome::implausible);
   CHECK(g.implausibility.find("would move at 30.") == 0);
   CHECK(g.implausibility.find("the marker never exceeds 0.63 m/s") != std::string::npos);
-  for (index_type r = 300; r < 340; ++r) CHECK(result.filled.is_gap(r, 1));
-  CHECK(gapless::testing::valid_samples_unchanged(raw, result.filled));
+  for (index_type r = 300; r < 340; ++r) CHECK(result.clip.is_gap(r, 1));
+  CHECK(gapless::testing::valid_samples_unchanged(raw, result.clip));
   CHECK(result.report.filled_gaps() == 0);
 
   // Kept on request: filled, and flagged.
@@ -96,7 +96,7 @@ TEST_CASE_TEMPLATE("plausibility: too fast, left as a gap with the numbers", Rea
   CHECK(kept.report.gaps[0].outcome == fill::gap_outcome::filled);
   CHECK_FALSE(kept.report.gaps[0].implausibility.empty());
   CHECK(kept.report.flagged_gaps() == 1);
-  CHECK_FALSE(kept.filled.is_gap(315, 1));
+  CHECK_FALSE(kept.clip.is_gap(315, 1));
   // Switched off: nothing checked.
   auto unchecked = hand_fill(raw, 1, 300, 340, [&](index_type r) {
     return Eigen::Vector3d(truth(full, r, 1) + Eigen::Vector3d(0, 0, r >= 310 && r < 330 ? 300.0 : 0.0));
@@ -165,14 +165,14 @@ TEST_CASE_TEMPLATE("extrapolation at the edges is damped and limited", Real, flo
   CHECK(result.report.gaps[0].outcome == fill::gap_outcome::filled);
   const double tol = std::is_same_v<Real, float> ? 2e-3 : 1e-9;
   for (index_type k = 1; k <= 40; ++k)
-    CHECK(double(result.filled.position(159 + k, 0).x()) ==
+    CHECK(double(result.clip.position(159 + k, 0).x()) ==
           doctest::Approx(318 + 2 * 10 * (1 - std::exp(-double(k) / 10))).epsilon(tol));
-  CHECK(double(result.filled.position(199, 0).x()) < 318 + 20);
+  CHECK(double(result.clip.position(199, 0).x()) < 318 + 20);
   // Longer than max_extrapolation_frames: left, too long.
   const auto limited = fill::fill_gaps(c, fill::channelwise<gapless::interp::cubic_spline<Real>>{},
                                        {.edges = fill::edge_policy::extrapolate, .max_extrapolation_frames = 30});
   CHECK(limited.report.gaps[0].outcome == fill::gap_outcome::edge_too_long);
-  CHECK(limited.filled.is_gap(199, 0));
+  CHECK(limited.clip.is_gap(199, 0));
 }
 
 TEST_CASE("plausibility on the real recordings: no fill leaves the body") {
@@ -193,12 +193,12 @@ TEST_CASE("plausibility on the real recordings: no fill leaves the body") {
       for (index_type r = 0; r < c.frames(); ++r)
         if (!c.is_gap(r, m)) lo = lo.cwiseMin(c.position(r, m)), hi = hi.cwiseMax(c.position(r, m));
       for (index_type r = 0; r < c.frames(); ++r)
-        if (!result.filled.is_gap(r, m)) {
-          const Eigen::Vector3d p = result.filled.position(r, m);
+        if (!result.clip.is_gap(r, m)) {
+          const Eigen::Vector3d p = result.clip.position(r, m);
           CHECK(((p - hi).maxCoeff() <= 1000 && (lo - p).maxCoeff() <= 1000));
         }
     }
-    CHECK(gapless::testing::valid_samples_unchanged(c, result.filled));
+    CHECK(gapless::testing::valid_samples_unchanged(c, result.clip));
   }
   {
     // The basket sprint: ForearmL:Marker2, frames 2853–2904, its whole cluster missing; a
@@ -214,6 +214,6 @@ TEST_CASE("plausibility on the real recordings: no fill leaves the body") {
         CHECK_FALSE(g.implausibility.empty());
       }
     CHECK(seen);
-    CHECK(gapless::testing::valid_samples_unchanged(c, result.filled));
+    CHECK(gapless::testing::valid_samples_unchanged(c, result.clip));
   }
 }

@@ -10,6 +10,7 @@
 #include <gapless/filter.hpp>
 #include <gapless/geometry.hpp>
 #include <gapless/interp.hpp>
+#include <gapless/markers/relabel.hpp>
 #include <gapless/metrics.hpp>
 #include <gapless/instances.hpp> // the heavy entry points, compiled once (tests/instances_*.cpp)
 
@@ -31,6 +32,7 @@ using gapless::point_role;
 namespace fill = gapless::fill;
 namespace filter = gapless::filter;
 namespace geometry = gapless::geometry;
+namespace markers = gapless::markers;
 namespace c3d = gapless::c3d;
 
 namespace {
@@ -79,8 +81,8 @@ TEST_CASE("point roles: the clip carries one per point") {
   CHECK(gapless::is_position(point_role::virtual_marker));
   // A virtual marker added to a clip is one.
   const auto v = fill::add_virtual_marker(c, {.name = "MID", .donors = {"A"}, .offset = Eigen::Vector3d::Zero()});
-  CHECK(v.with_marker.role(3) == point_role::virtual_marker);
-  CHECK(v.with_marker.role(2) == point_role::angle);
+  CHECK(v.clip.role(3) == point_role::virtual_marker);
+  CHECK(v.clip.role(2) == point_role::angle);
 }
 
 TEST_CASE("point roles: C3D reads POINT:ANGLES and friends, keeps model outputs in their unit, writes them back") {
@@ -129,14 +131,14 @@ TEST_CASE_TEMPLATE("point roles: fill, filters, relabel, floor and heading work 
   for (const auto& result : {fill::fill_gaps(c, fill::channelwise<gapless::interp::cubic_spline<Real>>{}),
                              fill::fill_gaps(c, fill::automatic{}), fill::fill_gaps(c, fill::pca{})}) {
     CHECK(result.report.left_alone == std::vector<std::string>{"LKneeAngles"});
-    CHECK(result.filled.is_gap(105, 3));
-    CHECK_FALSE(result.filled.is_gap(105, 2));
-    CHECK(result.filled.roles() == c.roles());
+    CHECK(result.clip.is_gap(105, 3));
+    CHECK_FALSE(result.clip.is_gap(105, 2));
+    CHECK(result.clip.roles() == c.roles());
     for (const auto& g : result.report.gaps) CHECK(g.marker != "LKneeAngles");
-    CHECK(gapless::testing::valid_samples_unchanged(c, result.filled));
+    CHECK(gapless::testing::valid_samples_unchanged(c, result.clip));
   }
   const auto named = fill::fill_gaps(c, fill::channelwise<gapless::interp::linear<Real>>{}, {.markers = {"LKneeAngles"}});
-  CHECK_FALSE(named.filled.is_gap(105, 3));
+  CHECK_FALSE(named.clip.is_gap(105, 3));
   CHECK(named.report.left_alone.empty());
   // A model output is never a donor.
   CHECK_THROWS_AS((void)fill::fill_gaps(c, fill::pattern{.donor = "LKneeAngles"}), gapless::invalid_argument);
@@ -144,9 +146,9 @@ TEST_CASE_TEMPLATE("point roles: fill, filters, relabel, floor and heading work 
   // Filters copy model outputs as they are.
   const auto low = filter::filtfilt(c, filter::butterworth_lowpass<Real>(4, 6.0, 100.0));
   CHECK(low.report.left_alone == std::vector<std::string>{"LKneeAngles"});
-  CHECK(low.filtered.roles() == c.roles());
+  CHECK(low.clip.roles() == c.roles());
   for (index_type r = 0; r < c.frames(); ++r)
-    if (!c.is_gap(r, 3)) CHECK((low.filtered.position(r, 3).array() == c.position(r, 3).array()).all());
+    if (!c.is_gap(r, 3)) CHECK((low.clip.position(r, 3).array() == c.position(r, 3).array()).all());
   const auto with_outputs = filter::filtfilt(c, filter::butterworth_lowpass<Real>(4, 6.0, 100.0), filter::padding::matlab{},
                                              {.model_outputs = true});
   CHECK(with_outputs.report.left_alone.empty());
@@ -155,8 +157,8 @@ TEST_CASE_TEMPLATE("point roles: fill, filters, relabel, floor and heading work 
   // not matter to labels).
   auto jumpy = c;
   for (index_type r = 200; r < 260; ++r) jumpy.set_position(r, 3, jumpy.position(r, 0)); // an "angle" on a marker
-  const auto relabelled = fill::repair_labels(jumpy);
-  for (const auto& ch : relabelled.changes) {
+  const auto relabelled = markers::repair_labels(jumpy);
+  for (const auto& ch : relabelled.report.changes) {
     CHECK(ch.marker != "LKneeAngles");
     CHECK(ch.other != "LKneeAngles");
   }
@@ -212,10 +214,10 @@ TEST_CASE("point roles: the Plug-in-Gait recording") {
   for (const auto& g : filled.report.gaps) CHECK(c.is_position(g.marker_index));
   for (index_type m = 0; m < c.markers(); ++m)
     if (!c.is_position(m))
-      CHECK(std::memcmp(filled.filled.marker(m).eval().data(), c.marker(m).eval().data(), sizeof(double) * 3 * std::size_t(c.frames())) == 0);
-  CHECK(gapless::testing::valid_samples_unchanged(c, filled.filled));
+      CHECK(std::memcmp(filled.clip.marker(m).eval().data(), c.marker(m).eval().data(), sizeof(double) * 3 * std::size_t(c.frames())) == 0);
+  CHECK(gapless::testing::valid_samples_unchanged(c, filled.clip));
   // Relabel changes no model output (it once "removed RKneeMoment (sat on LShoulderMoment)").
-  for (const auto& ch : fill::repair_labels(c).changes) {
+  for (const auto& ch : markers::repair_labels(c).report.changes) {
     CHECK(c.is_position(ch.marker_index));
     CHECK(c.is_position(ch.other_index));
   }

@@ -4,7 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <gapless/core/distance.hpp>
-#include <gapless/fill/relabel.hpp>
+#include <gapless/markers/relabel.hpp>
 #include <gapless/instances.hpp> // the heavy entry points, compiled once (tests/instances_*.cpp)
 
 #include "c3d/c3d.hpp"
@@ -18,7 +18,7 @@
 
 using gapless::clip;
 using gapless::index_type;
-namespace fill = gapless::fill;
+namespace markers = gapless::markers;
 
 namespace {
 
@@ -59,39 +59,39 @@ clip<Real> fingers(index_type frames = 400) {
 
 TEST_CASE_TEMPLATE("repair_labels undoes a swap and removes a jump, and reports both", Real, float, double) {
   const auto truth = fingers<Real>();
-  CHECK(fill::repair_labels(truth).changes.empty());
-  CHECK(identical(fill::repair_labels(truth).relabelled, truth));
+  CHECK(markers::repair_labels(truth).report.changes.empty());
+  CHECK(identical(markers::repair_labels(truth).clip, truth));
 
   auto swapped = truth;
   swap_labels(swapped, 0, 1, 120, 180);
-  const auto fixed = fill::repair_labels(swapped);
-  CHECK(identical(fixed.relabelled, truth));
-  REQUIRE(fixed.changes.size() == 1);
-  CHECK(fixed.changes[0].what == fill::label_change::kind::swap);
-  CHECK(fixed.changes[0].begin == 120);
-  CHECK(fixed.changes[0].end == 180);
-  CHECK(fixed.changes[0].marker == "F1");
-  CHECK(fixed.changes[0].other == "F2");
+  const auto fixed = markers::repair_labels(swapped);
+  CHECK(identical(fixed.clip, truth));
+  REQUIRE(fixed.report.changes.size() == 1);
+  CHECK(fixed.report.changes[0].what == markers::label_change::kind::swap);
+  CHECK(fixed.report.changes[0].begin == 120);
+  CHECK(fixed.report.changes[0].end == 180);
+  CHECK(fixed.report.changes[0].marker == "F1");
+  CHECK(fixed.report.changes[0].other == "F2");
 
   // A swap to the end of the recording (one event only).
   auto to_end = truth;
   swap_labels(to_end, 1, 2, 300, 400);
-  CHECK(identical(fill::repair_labels(to_end).relabelled, truth));
+  CHECK(identical(markers::repair_labels(to_end).clip, truth));
 
   // F3 jumps onto F1 for 5 frames: those samples become a gap.
   auto jumped = truth;
   for (index_type r = 200; r < 205; ++r) jumped.set_position(r, 2, truth.position(r, 0));
-  const auto cleaned = fill::repair_labels(jumped);
-  for (index_type r = 200; r < 205; ++r) CHECK(cleaned.relabelled.is_gap(r, 2));
-  CHECK(!cleaned.relabelled.is_gap(199, 2));
-  CHECK(!cleaned.relabelled.is_gap(205, 2));
-  REQUIRE(cleaned.changes.size() == 1);
-  CHECK(cleaned.changes[0].what == fill::label_change::kind::jump);
-  CHECK(cleaned.changes[0].marker == "F3");
-  CHECK(cleaned.changes[0].other == "F1");
-  CHECK(cleaned.changes[0].end - cleaned.changes[0].begin == 5);
+  const auto cleaned = markers::repair_labels(jumped);
+  for (index_type r = 200; r < 205; ++r) CHECK(cleaned.clip.is_gap(r, 2));
+  CHECK(!cleaned.clip.is_gap(199, 2));
+  CHECK(!cleaned.clip.is_gap(205, 2));
+  REQUIRE(cleaned.report.changes.size() == 1);
+  CHECK(cleaned.report.changes[0].what == markers::label_change::kind::jump);
+  CHECK(cleaned.report.changes[0].marker == "F3");
+  CHECK(cleaned.report.changes[0].other == "F1");
+  CHECK(cleaned.report.changes[0].end - cleaned.report.changes[0].begin == 5);
 
-  CHECK_THROWS_WITH_AS((void)fill::repair_labels(truth, {.swap_ratio = 1.5}), doctest::Contains("0 < swap_ratio < 1"),
+  CHECK_THROWS_WITH_AS((void)markers::repair_labels(truth, {.swap_ratio = 1.5}), doctest::Contains("0 < swap_ratio < 1"),
                        gapless::invalid_argument);
 }
 
@@ -104,11 +104,11 @@ TEST_CASE("repair_labels on real recordings: injected swaps found and fixed, unt
     const auto truth = gapless::c3d::read(gapless::testing::real_data_dir() / file).points;
     // Untouched: no swap at all. A jump is only ever a label sitting on another marker in
     // the recording itself (a tracker error the recording really has; each is listed).
-    const auto untouched = fill::repair_labels(truth);
-    for (const auto& ch : untouched.changes) {
-      MESSAGE(file << ": " << (ch.what == fill::label_change::kind::swap ? "swap" : "jump") << " in the untouched recording: "
+    const auto untouched = markers::repair_labels(truth);
+    for (const auto& ch : untouched.report.changes) {
+      MESSAGE(file << ": " << (ch.what == markers::label_change::kind::swap ? "swap" : "jump") << " in the untouched recording: "
                    << ch.marker << " / " << ch.other << " rows " << ch.begin << "-" << ch.end);
-      CHECK(ch.what == fill::label_change::kind::jump);
+      CHECK(ch.what == markers::label_change::kind::jump);
       for (index_type r = ch.begin; r < ch.end; ++r)
         CHECK((truth.position(r, ch.marker_index) - truth.position(r, ch.other_index)).norm() <= 4.0);
     }
@@ -133,12 +133,12 @@ TEST_CASE("repair_labels on real recordings: injected swaps found and fixed, unt
       swap_labels(swapped, a, b, begin, end);
       ++file_injected;
       // Undone exactly: the repair of the swapped recording equals the repair of the untouched one.
-      const auto repaired = fill::repair_labels(swapped);
-      if (identical(repaired.relabelled, untouched.relabelled)) {
+      const auto repaired = markers::repair_labels(swapped);
+      if (identical(repaired.clip, untouched.clip)) {
         ++file_fixed;
       } else {
         std::string found;
-        for (const auto& ch : repaired.changes)
+        for (const auto& ch : repaired.report.changes)
           found += " " + ch.marker + "/" + ch.other + " " + std::to_string(ch.begin) + "-" + std::to_string(ch.end);
         MESSAGE(file << ": not undone: " << truth.marker_name(a) << " / " << truth.marker_name(b) << " rows " << begin << "-"
                      << end << " (distance " << (truth.position(begin, a) - truth.position(begin, b)).norm() << " / "

@@ -21,7 +21,7 @@ namespace {
 template <class Real>
 auto butterworth_at(double rate) {
   return [rate](std::span<const Real> x, double fc) {
-    return filter::filtfilt(filter::butterworth_lowpass<Real>(4, fc, rate), x);
+    return filter::filtfilt(x, filter::butterworth_lowpass<Real>(4, fc, rate));
   };
 }
 } // namespace

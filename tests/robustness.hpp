@@ -32,6 +32,7 @@ namespace fill = gapless::fill;
 namespace filter = gapless::filter;
 namespace splice = gapless::splice;
 namespace geometry = gapless::geometry;
+namespace markers = gapless::markers;
 namespace metrics = gapless::metrics;
 namespace interp = gapless::interp;
 
@@ -188,7 +189,7 @@ template <class Real>
 void check_fill(const std::string& entry, const hostile<Real>& h, const fill::fill_result<Real>& r,
                 const fill::fill_options& o, bool reports_every_gap = true) {
   const clip<Real>& raw = h.c;
-  const clip<Real>& out = r.filled;
+  const clip<Real>& out = r.clip;
   INFO(entry << " on " << h.description);
   REQUIRE(out.marker_names() == raw.marker_names());
   REQUIRE(out.time() == raw.time());
@@ -340,11 +341,11 @@ void across_marker_batteries(const char* type) {
 template <class Real>
 void check_filtered(const std::string& entry, const hostile<Real>& h, const filter::filter_result<Real>& r) {
   INFO(entry << " on " << h.description);
-  REQUIRE(r.filtered.marker_names() == h.c.marker_names());
-  REQUIRE(r.filtered.time() == h.c.time());
-  REQUIRE(r.filtered.frames() == h.c.frames());
+  REQUIRE(r.clip.marker_names() == h.c.marker_names());
+  REQUIRE(r.clip.time() == h.c.time());
+  REQUIRE(r.clip.frames() == h.c.frames());
   for (index_type i = 0; i < h.c.data().size(); ++i)
-    if (std::isnan(h.c.data().data()[i])) CHECK(std::isnan(r.filtered.data().data()[i]));
+    if (std::isnan(h.c.data().data()[i])) CHECK(std::isnan(r.clip.data().data()[i]));
   for (const auto& s : r.report.replaced) {
     CHECK(s.marker_index >= 0);
     CHECK(s.marker_index < h.c.markers());
@@ -438,7 +439,7 @@ void residual_battery(const char* type) {
       const std::vector<std::span<const Real>> channels(kept.begin(), kept.end());
       survives(entry, h.description, refused, [&] {
         const auto lowpass = [&](std::span<const Real> x, double fc) {
-          return filter::filtfilt(filter::butterworth_lowpass<Real>(2, fc, h.c.rate()), x);
+          return filter::filtfilt(x, filter::butterworth_lowpass<Real>(2, fc, h.c.rate()));
         };
         const auto r = filter::residual_analysis<Real>(channels, h.c.rate(), lowpass);
         CHECK(r.cutoffs_hz.size() == r.residual_rms.size());
@@ -455,12 +456,12 @@ void relabel_and_virtual_batteries(const char* type) {
   for (int k = 0; k < cases_per_entry_point; ++k) {
     const auto h = hostile_clip<Real>(std::uint64_t(k));
     survives("repair_labels" + t, h.description, refused, [&] {
-      const auto r = fill::repair_labels(h.c);
+      const auto r = markers::repair_labels(h.c);
       INFO("repair_labels" << t << " on " << h.description);
-      REQUIRE(r.relabelled.marker_names() == h.c.marker_names());
-      REQUIRE(r.relabelled.frames() == h.c.frames());
-      CHECK(r.relabelled.time() == h.c.time());
-      for (const auto& change : r.changes) {
+      REQUIRE(r.clip.marker_names() == h.c.marker_names());
+      REQUIRE(r.clip.frames() == h.c.frames());
+      CHECK(r.clip.time() == h.c.time());
+      for (const auto& change : r.report.changes) {
         CHECK(0 <= change.begin);
         CHECK(change.begin <= change.end);
         CHECK(change.end <= h.c.frames());
@@ -477,12 +478,12 @@ void relabel_and_virtual_batteries(const char* type) {
           else vm.reference_row = index_type(k) % std::max<index_type>(h.c.frames(), 1), vm.reference_position = Eigen::Vector3d(1, 2, 3);
           const auto r = fill::add_virtual_marker(h.c, vm);
           INFO("add_virtual_marker" << t << " with " << count << " donors on " << h.description);
-          REQUIRE(r.with_marker.markers() == h.c.markers() + 1);
-          REQUIRE(r.with_marker.frames() == h.c.frames());
+          REQUIRE(r.clip.markers() == h.c.markers() + 1);
+          REQUIRE(r.clip.frames() == h.c.frames());
           CHECK((h.c.data().size() == 0 ||
-                 std::memcmp(r.with_marker.data().data(), h.c.data().data(), sizeof(Real) * std::size_t(h.c.data().size())) == 0));
-          CHECK(r.missing_rows >= 0);
-          CHECK(r.missing_rows <= h.c.frames());
+                 std::memcmp(r.clip.data().data(), h.c.data().data(), sizeof(Real) * std::size_t(h.c.data().size())) == 0));
+          CHECK(r.report.missing_rows >= 0);
+          CHECK(r.report.missing_rows <= h.c.frames());
         });
     }
   }

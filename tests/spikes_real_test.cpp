@@ -99,7 +99,7 @@ void check_recording(const std::string& name, std::size_t expected_baseline) {
   double worst_error = 0;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     const auto r = filter::remove_spikes(std::span<const Real>(channels[c]));
-    const std::set<Index> got(r.spikes.begin(), r.spikes.end());
+    const std::set<Index> got(r.replaced.begin(), r.replaced.end());
     for (const auto& d : injected)
       if (d.channel == c && got.count(d.frame)) {
         ++found;

@@ -138,6 +138,20 @@ TEST_CASE("find_sign_boundaries: signing-space box, manual ranges, still takes, 
   splice::boundary_options bad_hand;
   bad_hand.hands = {"RWRIST"};
   CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(take, bad_hand), doctest::Contains("RWRIST"), invalid_argument);
+
+  // The same take recorded y-up (y and z exchanged) is cut alike with vertical_axis = y.
+  clip<double> y_up = take;
+  for (index_type k = 0; k < take.markers(); ++k) {
+    y_up.data().col(3 * k + 1) = take.data().col(3 * k + 2);
+    y_up.data().col(3 * k + 2) = take.data().col(3 * k + 1);
+  }
+  const auto z_cut = splice::find_sign_boundaries(take);
+  const auto y_cut = splice::find_sign_boundaries(y_up, {.vertical_axis = axis::y});
+  CHECK(y_cut.begin == z_cut.begin);
+  CHECK(y_cut.end == z_cut.end);
+  CHECK(y_cut.rest_height_mm == z_cut.rest_height_mm);
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(take, {.vertical_axis = static_cast<axis>(5)}),
+                       doctest::Contains("vertical_axis 5 is not x, y or z"), invalid_argument);
 }
 
 TEST_CASE("find_sign_boundaries on the real sign-language take M1_02_v2_gest1_sample0") {
@@ -153,7 +167,7 @@ TEST_CASE("find_sign_boundaries on the real sign-language take M1_02_v2_gest1_sa
   CHECK(b.movement_begin < b.begin);
   CHECK(b.begin < b.end);
   CHECK(b.end < b.movement_end);
-  const auto hands = splice::hand_markers(take);
+  const auto hands = markers::hand_markers(take);
   const auto speed = splice::hand_speed(take, hands);
   const auto height = splice::hand_height(take, hands);
   const auto lift_peak = std::max_element(speed.begin(), speed.begin() + b.begin) - speed.begin();
@@ -437,28 +451,28 @@ TEST_CASE("rigid_projected keeps the length of a rotating bar that interpolation
 
 TEST_CASE("hand and trunk markers: by name, then by how much they move") {
   const auto take = synthetic_take<double>();
-  CHECK(splice::hand_markers(take) == std::vector<index_type>{5, 6}); // LHAND, RHAND
-  CHECK(splice::trunk_markers(take) == std::vector<index_type>{0, 1, 2, 3, 4});
-  CHECK(splice::hand_markers(take, {"RFIN"}) == std::vector<index_type>{7});
+  CHECK(markers::hand_markers(take) == std::vector<index_type>{5, 6}); // LHAND, RHAND
+  CHECK(markers::trunk_markers(take) == std::vector<index_type>{0, 1, 2, 3, 4});
+  CHECK(markers::hand_markers(take, {"RFIN"}) == std::vector<index_type>{7});
   // Without telling names: the two markers that travel most are the hands; the quarter
   // (at least 3) that travel least are the trunk.
   auto anonymous = take;
   for (index_type m = 0; m < take.markers(); ++m) anonymous.rename_marker(m, "M" + std::to_string(m));
-  CHECK(splice::hand_markers(anonymous) == std::vector<index_type>{6, 7}); // RHAND and RFIN draw the circle
-  const auto still = splice::trunk_markers(anonymous);
+  CHECK(markers::hand_markers(anonymous) == std::vector<index_type>{6, 7}); // RHAND and RFIN draw the circle
+  const auto still = markers::trunk_markers(anonymous);
   REQUIRE(still.size() == 3);
   for (index_type m : still) CHECK(m < 5);
   // Wrist markers stand in for hands.
   auto wrists = take;
   wrists.rename_marker(5, "LWRA");
   wrists.rename_marker(6, "RWRA");
-  CHECK(splice::hand_markers(wrists) == std::vector<index_type>{5, 6});
+  CHECK(markers::hand_markers(wrists) == std::vector<index_type>{5, 6});
   // Model outputs stored as points are not markers; a subject prefix is not part of the name.
   wrists.rename_marker(7, "RWristAngles");
   wrists.rename_marker(0, "Fingers2a:LIHAND");
-  CHECK(splice::hand_markers(wrists) == std::vector<index_type>{0});
+  CHECK(markers::hand_markers(wrists) == std::vector<index_type>{0});
   wrists.rename_marker(0, "C7");
-  CHECK(splice::hand_markers(wrists) == std::vector<index_type>{5, 6});
+  CHECK(markers::hand_markers(wrists) == std::vector<index_type>{5, 6});
 }
 
 TEST_CASE("find_sign_boundaries: hands that move without rising are all sign") {
@@ -645,29 +659,29 @@ TEST_CASE_TEMPLATE("concatenate: no policy leaves a hole where a marker is valid
 
 TEST_CASE("hand guesses: among markers with data, said how, refused when they are not hands") {
   const auto take = synthetic_take<double>();
-  const auto named = splice::guess_hands(take);
-  CHECK(named.rule == splice::hands_rule::by_name);
+  const auto named = markers::guess_hands(take);
+  CHECK(named.rule == markers::hands_rule::by_name);
   CHECK(named.describe(take) == "LHAND, RHAND (by name)");
-  CHECK(splice::guess_hands(take, {"RFIN"}).describe(take) == "RFIN (given)");
+  CHECK(markers::guess_hands(take, {"RFIN"}).describe(take) == "RFIN (given)");
   // Hand markers without data are not chosen: the wrists are.
   auto lost = take;
   lost.rename_marker(3, "LWRA");
   lost.rename_marker(4, "RWRA");
   for (index_type r = 0; r < lost.frames(); ++r)
     for (index_type m : {5, 6}) lost.set_position(r, m, Eigen::Vector3d::Constant(std::nan("")));
-  CHECK(splice::hand_markers(lost) == std::vector<index_type>{3, 4});
+  CHECK(markers::hand_markers(lost) == std::vector<index_type>{3, 4});
   // By movement: said so; refused when the movers are named like head or leg markers.
   auto anonymous = take;
   for (index_type m = 0; m < take.markers(); ++m) anonymous.rename_marker(m, "M" + std::to_string(m));
-  const auto moved = splice::guess_hands(anonymous);
+  const auto moved = markers::guess_hands(anonymous);
   CHECK(moved.refused.empty());
   CHECK(moved.describe(anonymous) == "M6, M7 (by movement: the 2 markers with the longest path)");
   auto walking = anonymous;
   walking.rename_marker(6, "RFHD");
   walking.rename_marker(7, "LTH2");
-  const auto head = splice::guess_hands(walking);
+  const auto head = markers::guess_hands(walking);
   CHECK(head.refused.find("RFHD is named like a head marker; LTH2 is named like a leg marker") != std::string::npos);
-  CHECK_THROWS_WITH_AS(splice::hand_markers(walking), doctest::Contains("name the hand markers"), invalid_argument);
+  CHECK_THROWS_WITH_AS(markers::hand_markers(walking), doctest::Contains("name the hand markers"), invalid_argument);
   CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(walking), doctest::Contains("RFHD is named like a head marker"),
                        invalid_argument);
   auto named_hands = [](std::vector<std::string> hands) {
@@ -679,7 +693,7 @@ TEST_CASE("hand guesses: among markers with data, said how, refused when they ar
   // … and when a mover is the highest marker of the body (the head, whatever its name).
   auto high = anonymous;
   for (index_type r = 0; r < high.frames(); ++r) high.data()(r, 3 * 7 + 2) += 1000;
-  CHECK(splice::guess_hands(high).refused.find("M7 is among the highest markers of the body") != std::string::npos);
+  CHECK(markers::guess_hands(high).refused.find("M7 is among the highest markers of the body") != std::string::npos);
   // A take of gaps only has no hands; nor does one whose named hands have no valid frame.
   auto empty = take;
   empty.data().setConstant(std::nan(""));

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include <gapless/filter.hpp>
-#include <gapless/splice.hpp>
+#include <gapless/markers/names.hpp>
 
 #include "checks.hpp"
 
@@ -128,7 +128,7 @@ void check_lowpass_cutoff(const std::string& what, int order, double cutoff_hz, 
 
 namespace {
 
-using splice::detail::upper;
+using markers::detail::upper;
 
 std::string base_of(const std::string& name) {
   const auto colon = name.rfind(':');

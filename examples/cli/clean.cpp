@@ -16,6 +16,7 @@
 #include <gapless/fill.hpp>
 #include <gapless/filter.hpp>
 #include <gapless/geometry.hpp>
+#include <gapless/markers/relabel.hpp>
 
 #include "checks.hpp"
 #include "clean.hpp"
@@ -89,21 +90,21 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
        << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
 
   if (const auto& r = config["relabel"]; get<bool>(r, "enabled", "relabel")) {
-    const fill::relabel_options o{.max_pair_distance_mm = get<double>(r, "max_pair_distance_mm", "relabel"),
-                                  .swap_ratio = get<double>(r, "swap_ratio", "relabel"),
-                                  .min_jump_mm = get<double>(r, "min_jump_mm", "relabel"),
-                                  .noise_factor = get<double>(r, "noise_factor", "relabel"),
-                                  .duplicate_fraction = get<double>(r, "duplicate_fraction", "relabel"),
-                                  .duplicate_mm = get<double>(r, "duplicate_mm", "relabel")};
-    auto result = fill::repair_labels(c, o);
-    log << "[relabel] " << result.changes.size() << " changes\n";
-    for (const auto& ch : result.changes)
-      log << "  " << (ch.what == fill::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
-                << (ch.what == fill::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
-                << (ch.what == fill::label_change::kind::swap ? "" : ")") << " frames " << c.frame_number(ch.begin) << "-"
+    const markers::relabel_options o{.max_pair_distance_mm = get<double>(r, "max_pair_distance_mm", "relabel"),
+                                     .swap_ratio = get<double>(r, "swap_ratio", "relabel"),
+                                     .min_jump_mm = get<double>(r, "min_jump_mm", "relabel"),
+                                     .noise_factor = get<double>(r, "noise_factor", "relabel"),
+                                     .duplicate_fraction = get<double>(r, "duplicate_fraction", "relabel"),
+                                     .duplicate_mm = get<double>(r, "duplicate_mm", "relabel")};
+    auto result = markers::repair_labels(c, o);
+    log << "[relabel] " << result.report.changes.size() << " changes\n";
+    for (const auto& ch : result.report.changes)
+      log << "  " << (ch.what == markers::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
+                << (ch.what == markers::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
+                << (ch.what == markers::label_change::kind::swap ? "" : ")") << " frames " << c.frame_number(ch.begin) << "-"
                 << c.frame_number(ch.end - 1) << '\n';
-    changed.note(c, result.relabelled);
-    c = std::move(result.relabelled);
+    changed.note(c, result.clip);
+    c = std::move(result.clip);
   }
   if (const auto& f = config["fill"]; get<bool>(f, "enabled", "fill")) {
     const auto edges = get<std::string>(f, "edges", "fill");
@@ -114,8 +115,8 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     auto result = fill_named(get<std::string>(f, "method", "fill"), get<std::vector<std::string>>(f, "donors", "fill"), c, o);
     log << "[fill] ";
     print_fill_report(log, c, result.report, false);
-    changed.note(c, result.filled);
-    c = std::move(result.filled);
+    changed.note(c, result.clip);
+    c = std::move(result.clip);
   }
   if (const auto& d = config["despike"]; get<bool>(d, "enabled", "despike")) {
     const auto method = get<std::string>(d, "method", "despike");
@@ -128,8 +129,8 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
       throw usage_error("config: \"despike.method\" must be hampel or local-cubic, got \"" + method + "\"");
     log << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples"
         << left_alone_note(result.report.left_alone) << '\n';
-    changed.note(c, result.filtered);
-    c = std::move(result.filtered);
+    changed.note(c, result.clip);
+    c = std::move(result.clip);
   }
   if (const auto& l = config["lowpass"]; get<bool>(l, "enabled", "lowpass")) {
     const auto cutoff = get<double>(l, "cutoff_hz", "lowpass");
@@ -138,8 +139,8 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     log << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
          << result.report.skipped.size() << " too short, left as they were" << left_alone_note(result.report.left_alone)
          << '\n';
-    changed.note(c, result.filtered);
-    c = std::move(result.filtered);
+    changed.note(c, result.clip);
+    c = std::move(result.clip);
   }
   const auto& virtuals = config["virtual_markers"];
   if (!virtuals.is_array()) throw usage_error("config: \"virtual_markers\" must be an array");
@@ -154,10 +155,10 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     if (v.contains("reference_frame")) vm.reference_row = get<long>(v, "reference_frame", where) - c.frame_number(0);
     if (v.contains("position")) vm.reference_position = vector3(v["position"], where + ".position");
     auto result = fill::add_virtual_marker(c, vm);
-    log << "[virtual] " << vm.name << " from " << vm.donors.size() << " donors: " << result.missing_rows
+    log << "[virtual] " << vm.name << " from " << vm.donors.size() << " donors: " << result.report.missing_rows
          << " frames without donors\n";
-    changed.note(c, result.with_marker);
-    c = std::move(result.with_marker);
+    changed.note(c, result.clip);
+    c = std::move(result.clip);
   }
   const auto& fl = config["floor"];
   const auto& hd = config["heading"];

@@ -29,8 +29,8 @@ void run_fill(const fill_args& o) {
   std::cout << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
   print_fill_report(std::cout, rec.points, result.report, o.list);
   changed_samples changed(rec.points);
-  changed.note(rec.points, result.filled);
-  rec.points = std::move(result.filled);
+  changed.note(rec.points, result.clip);
+  rec.points = std::move(result.clip);
   changed.mark(rec);
   const auto after = report_gaps(rec.points);
   std::cout << "after:  " << after.total_gaps() << " gaps, " << after.total_missing() << " missing marker-frames\n";

@@ -43,27 +43,6 @@ double given_variance(const std::string& text) {
   return variance;
 }
 
-/// Noise variance of a channel from its second differences (for white noise of variance σ²,
-/// x[i−1] − 2x[i] + x[i+1] has variance 6σ²), robustly: (1.4826·MAD)² / 6. At mocap rates the
-/// movement's own curvature is far below the noise in the second difference.
-double noise_variance(const clip<double>& c) {
-  std::vector<double> d;
-  for (index_type ch = 0; ch < c.data().cols(); ++ch)
-    for (index_type r = 1; r + 1 < c.frames(); ++r) {
-      const double v = c.data()(r - 1, ch) - 2 * c.data()(r, ch) + c.data()(r + 1, ch);
-      if (std::isfinite(v)) d.push_back(v);
-    }
-  if (d.empty()) throw usage_error("--smooth mse: no three consecutive valid samples to estimate the noise from");
-  const auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  const double m = median(d);
-  for (auto& v : d) v = std::abs(v - m);
-  const double sigma6 = 1.4826 * median(d);
-  return sigma6 * sigma6 / 6.0;
-}
-
 /// The longest valid run of marker `m`: [begin, end).
 std::pair<index_type, index_type> longest_run(const clip<double>& c, index_type m) {
   std::pair<index_type, index_type> best{0, 0};
@@ -112,8 +91,8 @@ void run_filter(const filter_args& o) {
   const auto count_spikes = [&](filter::filter_result<double>&& result) {
     for (const auto& r : result.report.replaced) ++lines[static_cast<std::size_t>(r.marker_index)].spikes;
     std::cout << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
-    changed.note(c, result.filtered);
-    c = std::move(result.filtered);
+    changed.note(c, result.clip);
+    c = std::move(result.clip);
   };
   if (o.despike)
     count_spikes(stage(c, [&](const clip<double>& in) { return remove_spikes(in, clip_options); }));
@@ -140,7 +119,7 @@ void run_filter(const filter_args& o) {
       }
       const auto [b, e] = longest_run(c, m);
       const auto lowpass_at = [&](std::span<const double> x, double fc) {
-        return filter::filtfilt(filter::butterworth_lowpass<double>(o.order, fc, c.rate()), x, padding);
+        return filter::filtfilt(x, filter::butterworth_lowpass<double>(o.order, fc, c.rate()), padding);
       };
       std::vector<std::span<const double>> channels;
       for (int a = 0; a < 3; ++a)
@@ -167,7 +146,10 @@ void run_filter(const filter_args& o) {
     if (o.smooth == "gcv") {
       spline.smoothing = filter::generalized_cross_validation{};
     } else if (o.smooth == "mse") {
-      const double variance = noise_variance(c);
+      // Every channel pooled, model outputs too, as the command always has.
+      const auto estimate = filter::noise_variance(c, {.model_outputs = true});
+      if (!estimate) throw usage_error("--smooth mse: no three consecutive valid samples to estimate the noise from");
+      const double variance = *estimate;
       std::cout << "noise variance estimated from second differences: " << variance << " mm^2\n";
       spline.smoothing = filter::predicted_mse{.variance = variance};
     } else {

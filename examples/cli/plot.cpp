@@ -67,7 +67,7 @@ index_type marker_in(const clip<double>& c, const std::string& file, const std::
 }
 
 /// The marker names to draw: `list` (resolved in the first take), else a guess among the
-/// markers that have data: the first take's hands (splice::guess_hands, which picks only
+/// markers that have data: the first take's hands (markers::guess_hands, which picks only
 /// markers with data) unless that guess is refused, else the four markers with most valid
 /// frames. A guess is said on stderr.
 std::vector<std::string> chosen_markers(const take& first, const std::string& list) {

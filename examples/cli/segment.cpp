@@ -24,7 +24,7 @@ splice::boundary_options boundary_settings::options(const clip<double>& take) co
   o.rule = rule == "space" ? splice::boundary_rule::signing_space : splice::boundary_rule::hand_speed;
   o.hands = resolve_markers(take, split_names(hands), "--hands", "the take");
   o.space_fraction = space_fraction;
-  o.vertical_axis = vertical == "x" ? 0 : vertical == "y" ? 1 : 2;
+  o.vertical_axis = axis_named(vertical);
   if (!range.empty()) o.manual = rows_of_range(range, take);
   return o;
 }
@@ -104,16 +104,18 @@ std::pair<index_type, index_type> rows_of_range(const std::string& range, const 
   return {begin, end};
 }
 
-splice::hand_choice guess_hands(const clip<double>& take, const std::vector<std::string>& names, int vertical_axis) {
-  return splice::guess_hands(take, names, vertical_axis);
+axis axis_named(const std::string& name) { return name == "x" ? axis::x : name == "y" ? axis::y : axis::z; }
+
+markers::hand_choice guess_hands(const clip<double>& take, const std::vector<std::string>& names, axis vertical_axis) {
+  return markers::guess_hands(take, names, vertical_axis);
 }
 
 splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const splice::boundary_options& o) {
   return splice::find_sign_boundaries(take, o);
 }
 
-std::string hands_rule_name(splice::hands_rule r) {
-  return r == splice::hands_rule::given ? "given" : r == splice::hands_rule::by_name ? "by name" : "by movement";
+std::string hands_rule_name(markers::hands_rule r) {
+  return r == markers::hands_rule::given ? "given" : r == markers::hands_rule::by_name ? "by name" : "by movement";
 }
 
 nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boundaries& b) {

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <gapless/markers/hands.hpp>
 #include <gapless/splice.hpp>
 
 #include "cli.hpp"
@@ -21,14 +22,18 @@ namespace gapless::cli {
 /// included); a usage_error when the text is not FIRST:LAST or the frames are outside the take.
 std::pair<index_type, index_type> rows_of_range(const std::string& range, const clip<double>& take);
 
-/// splice::guess_hands and splice::find_sign_boundaries on clips of double, compiled once
+/// The axis "x", "y" or "z" names (as --vertical takes it; the option's check lets no other
+/// text through).
+axis axis_named(const std::string& name);
+
+/// markers::guess_hands and splice::find_sign_boundaries on clips of double, compiled once
 /// here for the tool (segment.cpp): every command that guesses hands or finds signs calls these.
-splice::hand_choice guess_hands(const clip<double>& take, const std::vector<std::string>& names = {},
-                                int vertical_axis = 2);
+markers::hand_choice guess_hands(const clip<double>& take, const std::vector<std::string>& names = {},
+                                 axis vertical_axis = axis::z);
 splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const splice::boundary_options& o = {});
 
 /// "given", "by name" or "by movement".
-std::string hands_rule_name(splice::hands_rule r);
+std::string hands_rule_name(markers::hands_rule r);
 
 /// The boundaries as JSON, in the take's frame numbers and rows.
 nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boundaries& b);

@@ -31,7 +31,7 @@ std::vector<splice::movement> natural_movements(const std::vector<splice::sign<d
                                                 const std::vector<std::string>& hands) {
   std::vector<splice::movement> out;
   for (const auto& s : signs)
-    for (index_type h : splice::hand_markers(s.take, hands)) {
+    for (index_type h : markers::hand_markers(s.take, hands)) {
       const auto m = splice::movements(s.take, h);
       out.insert(out.end(), m.begin(), m.end());
     }
@@ -40,7 +40,7 @@ std::vector<splice::movement> natural_movements(const std::vector<splice::sign<d
 
 /// The hands `concatenate` and the boundaries use in `take` (read from `file`), printed; a
 /// usage_error naming --hands when the guess makes no sense.
-void print_hands(const clip<double>& take, const std::string& file, const std::vector<std::string>& hands, int vertical) {
+void print_hands(const clip<double>& take, const std::string& file, const std::vector<std::string>& hands, axis vertical) {
   const auto choice = guess_hands(take, hands, vertical);
   if (!choice.refused.empty()) throw usage_error(file + ": " + choice.refused + "; name the hand markers with --hands");
   std::cout << file << ": hands " << choice.describe(take) << '\n';
@@ -65,7 +65,7 @@ void run_splice(const splice_args& o) {
                       std::to_string(static_cast<long long>(std::floor(o.max_transition * rate))) +
                       " frames; --max-transition)");
   const auto hands = resolve_markers(recs[0].points, split_names(o.bounds.hands), "--hands", o.in[0]);
-  const int vertical = o.bounds.options(recs[0].points).vertical_axis;
+  const axis vertical = o.bounds.options(recs[0].points).vertical_axis;
   for (std::size_t i = 0; i < recs.size(); ++i) print_hands(recs[i].points, o.in[i], hands, vertical);
   std::vector<splice::sign<double>> signs;
   nlohmann::json found = nlohmann::json::array();

@@ -23,7 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <gapless/splice.hpp>
+#include <gapless/markers.hpp>
 
 #include "checks.hpp"
 #include "cli.hpp"
@@ -37,91 +37,8 @@ namespace gapless::cli {
 
 namespace {
 
-using marker_pair = std::pair<index_type, index_type>;
-
-/// A marker name split at its last ':' ("Subject:LWRA" → subject "Subject", base "LWRA"),
-/// the base upper-cased for matching.
-struct marker_label {
-  std::string subject, base;
-};
-
-using splice::detail::upper; // one upper-casing for marker names, as hand_markers matches them
-
-marker_label label_of(const std::string& name) {
-  const auto colon = name.rfind(':');
-  if (colon == std::string::npos) return {"", upper(name)};
-  return {name.substr(0, colon), upper(name.substr(colon + 1))};
-}
-
-/// The built-in stick figure. Each rule links the first marker present of `from` to the first
-/// present of `to`; '|' separates alternatives, '*' stands for L and for R. The names are the
-/// thesis's 41 (LFHD … RPNK3), Plug-in-Gait's upper and lower body, and Vicon's hand and
-/// finger set (LOWR, LIHAND, LIDX2, …). Markers no rule names are drawn as dots.
-struct link_rule {
-  std::string_view from, to;
-};
-constexpr link_rule built_in_links[] = {
-    // head and neck
-    {"LFHD", "RFHD"}, {"LBHD", "RBHD"}, {"LFHD", "LBHD|BHD"}, {"RFHD", "RBHD|BHD"}, {"JAW", "LFHD"}, {"JAW", "RFHD"},
-    {"ARIEL", "LFHD"}, {"ARIEL", "RFHD"}, {"ARIEL", "LBHD|BHD"}, {"ARIEL", "RBHD"}, {"C7", "BHD|LBHD"}, {"C7", "RBHD"},
-    // trunk
-    {"C7", "T10"}, {"C7", "CLAV"}, {"CLAV", "STRN"}, {"T10", "STRN"}, {"RBAK", "T10"},
-    // shoulders, arms, wrists
-    {"*SHO|*FSH", "CLAV"}, {"*SHO|*FSH", "C7"}, {"*FSH", "*BSH"}, {"*SHO|*FSH", "*ELB"}, {"*UPA", "*ELB"},
-    {"*IEL", "*ELB"}, {"*ELB", "*WRA|*OWR"}, {"*ELB", "*WRB|*IWR"}, {"*WRA|*OWR", "*WRB|*IWR"},
-    // back of the hand
-    {"*WRA|*OWR", "*HAND|*OHAND|*FIN"}, {"*WRB|*IWR", "*HAND|*IHAND|*FIN"}, {"*FIN", "*HAND"}, {"*IHAND", "*OHAND"},
-    {"*HAND|*OHAND", "*IDX1"}, {"*HAND|*IHAND", "*PNK1"}, {"*IDX1", "*MDL1"}, {"*MDL1", "*RNG1"}, {"*RNG1", "*PNK1"},
-    // fingers: knuckle (1), middle (2), tip (3); a tip without its knuckle hangs from the hand
-    {"*IDX1", "*IDX2|*IDX3"}, {"*IDX2", "*IDX3"}, {"*IDX2", "*IDX1|*HAND|*FIN"}, {"*IDX3", "*IDX2|*IDX1|*HAND|*FIN"},
-    {"*MDL1", "*MDL2|*MDL3"}, {"*MDL2", "*MDL3"}, {"*MDL2", "*MDL1|*HAND|*FIN"}, {"*MDL3", "*MDL2|*MDL1|*HAND|*FIN"},
-    {"*RNG1", "*RNG2|*RNG3"}, {"*RNG2", "*RNG3"}, {"*RNG2", "*RNG1|*HAND|*FIN"}, {"*RNG3", "*RNG2|*RNG1|*HAND|*FIN"},
-    {"*PNK1", "*PNK2|*PNK3"}, {"*PNK2", "*PNK3"}, {"*PNK2", "*PNK1|*HAND|*FIN"}, {"*PNK3", "*PNK2|*PNK1|*HAND|*FIN"},
-    // thumb: base (1), middle (2), tip (3)
-    {"*THM1", "*WRA|*OWR|*HAND"}, {"*THM1", "*THM2|*THM3"}, {"*THM2", "*THM3"}, {"*THM2", "*THM1|*HAND|*FIN"},
-    {"*THM3", "*THM2|*THM1|*HAND|*FIN"},
-    // pelvis and legs (Plug-in-Gait; Vicon's waist markers)
-    {"LASI", "RASI"}, {"LPSI", "RPSI"}, {"*ASI", "*PSI|SACR"}, {"LFWT", "RFWT"}, {"LBWT", "RBWT"}, {"*FWT", "*MWT"},
-    {"*MWT", "*BWT"}, {"*HIP", "*FWT|*ASI"}, {"*ASI|*HIP|*FWT", "*KNE"}, {"*THI", "*KNE"}, {"*KNI", "*KNE"}, {"*KNE", "*ANK"},
-    {"*TIB|*SHN", "*ANK"}, {"*ANK", "*HEE|*HEL"}, {"*HEE|*HEL", "*TOE"}, {"*ANK", "*TOE"}, {"*MT1", "*TOE"},
-    {"*MT5", "*TOE"},
-};
-
-/// Base name → marker index, per subject (the prefix before ':'; "" when there is none).
-using subjects = std::map<std::string, std::map<std::string, index_type>>;
-
-subjects by_subject(const std::vector<std::string>& names) {
-  subjects out;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    auto l = label_of(names[i]);
-    out[l.subject].emplace(std::move(l.base), static_cast<index_type>(i));
-  }
-  return out;
-}
-
-/// The first of "A|B|C" (with '*' replaced by `side`) that `markers` holds.
-std::optional<index_type> first_present(std::string_view alternatives, char side,
-                                        const std::map<std::string, index_type>& markers) {
-  std::stringstream in{std::string(alternatives)};
-  for (std::string name; std::getline(in, name, '|');) {
-    std::replace(name.begin(), name.end(), '*', side);
-    if (auto it = markers.find(name); it != markers.end()) return it->second;
-  }
-  return std::nullopt;
-}
-
-std::set<marker_pair> built_in_links_of(const std::vector<std::string>& names) {
-  std::set<marker_pair> out;
-  for (const auto& [subject, markers] : by_subject(names))
-    for (const auto& rule : built_in_links) {
-      const bool sided = rule.from.find('*') != std::string_view::npos || rule.to.find('*') != std::string_view::npos;
-      for (char side : sided ? std::string_view("LR") : std::string_view("-")) {
-        const auto a = first_present(rule.from, side, markers), b = first_present(rule.to, side, markers);
-        if (a && b && *a != *b) out.insert(std::minmax(*a, *b));
-      }
-    }
-  return out;
-}
+using markers::marker_pair;
+using markers::detail::upper; // one upper-casing for marker names, as the markers room matches them
 
 /// The markers a C3D file stores as points but that are model outputs (Plug-in-Gait's angles,
 /// forces, moments, powers): POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS, REACTIONS.
@@ -162,7 +79,7 @@ take load_take(const std::string& file) {
     t.names.push_back(c.marker_name(m));
   }
   if (t.shown.empty()) throw usage_error("\"" + file + "\" has no markers to show");
-  t.links = built_in_links_of(t.names);
+  t.links = markers::stick_figure_links(t.names);
   // Trails follow the hands; none when the take's guess of hands is refused (not hands).
   const auto hands = guess_hands(c);
   for (index_type m : hands.refused.empty() ? hands.markers : std::vector<index_type>{})
@@ -181,10 +98,10 @@ void add_user_links(std::vector<take>& takes, const std::string& list) {
     return s;
   };
   auto add = [&](const std::string& a, const std::string& b) {
-    const auto la = label_of(a), lb = label_of(b);
+    const auto la = markers::label_parts(a), lb = markers::label_parts(b);
     bool added = false;
     for (auto& t : takes)
-      for (const auto& [subject, markers] : by_subject(t.names)) {
+      for (const auto& [subject, markers] : markers::by_subject(t.names)) {
         if ((!la.subject.empty() && la.subject != subject) || (!lb.subject.empty() && lb.subject != subject)) continue;
         const auto ia = markers.find(la.base), ib = markers.find(lb.base);
         if (ia != markers.end() && ib != markers.end() && ia->second != ib->second) {
@@ -195,9 +112,9 @@ void add_user_links(std::vector<take>& takes, const std::string& list) {
     return added;
   };
   auto known = [&](const std::string& name) {
-    const auto l = label_of(name);
+    const auto l = markers::label_parts(name);
     for (const auto& t : takes)
-      for (const auto& [subject, markers] : by_subject(t.names))
+      for (const auto& [subject, markers] : markers::by_subject(t.names))
         if ((l.subject.empty() || l.subject == subject) && markers.contains(l.base)) return true;
     return false;
   };
@@ -225,53 +142,20 @@ void add_user_links(std::vector<take>& takes, const std::string& list) {
   }
 }
 
-/// The vertical axis (0, 1, 2 = x, y, z): the axis along which the head is clearly above the
-/// trunk and pelvis when the names say which markers those are, else POINT:Y_SCREEN, else z.
-int detect_vertical(const take& t, std::string& why) {
-  static const std::set<std::string> top{"LFHD", "RFHD", "LBHD", "RBHD", "BHD", "ARIEL", "C7", "CLAV"};
-  static const std::set<std::string> low{"STRN", "T10",  "LASI", "RASI", "LPSI", "RPSI", "SACR", "LKNE",
-                                         "RKNE", "LANK", "RANK", "LHEE", "RHEE", "LTOE", "RTOE"};
-  std::vector<index_type> up, down;
-  for (std::size_t i = 0; i < t.names.size(); ++i) {
-    const auto base = label_of(t.names[i]).base;
-    if (top.contains(base)) up.push_back(t.shown[i]);
-    if (low.contains(base)) down.push_back(t.shown[i]);
-  }
-  const auto& c = t.rec.points;
-  auto mean_at = [&](index_type row, const std::vector<index_type>& markers) -> std::optional<Eigen::Vector3d> {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n = 0;
-    for (index_type m : markers)
-      if (!c.is_gap(row, m)) {
-        sum += c.position(row, m).cast<double>();
-        ++n;
-      }
-    if (n == 0) return std::nullopt;
-    return sum / n;
-  };
-  if (!up.empty() && !down.empty()) {
-    Eigen::Vector3d d = Eigen::Vector3d::Zero();
-    const index_type step = std::max<index_type>(1, c.frames() / 500);
-    for (index_type r = 0; r < c.frames(); r += step)
-      if (auto a = mean_at(r, up), b = mean_at(r, down); a && b) d += *a - *b;
-    Eigen::Index axis = 0;
-    d.cwiseAbs().maxCoeff(&axis);
-    const double along = d(axis), across = std::max(std::abs(d((axis + 1) % 3)), std::abs(d((axis + 2) % 3)));
-    if (along > 0 && along > 2 * across) {
-      why = "head above trunk";
-      return static_cast<int>(axis);
-    }
-  }
+/// The vertical axis: the axis along which the head is clearly above the trunk and pelvis
+/// when the names say which markers those are (markers::detect_vertical), else the file's
+/// POINT:Y_SCREEN, else z.
+markers::vertical_choice detect_vertical(const take& t) {
+  std::optional<markers::vertical_choice> y_screen;
   if (const auto* p = t.rec.find_parameter("POINT", "Y_SCREEN"); p && p->type == c3d::parameter_type::character) {
     const std::string s = upper(p->as_string());
-    for (int axis = 0; axis < 3; ++axis)
-      if (s == std::string("+") + "XYZ"[axis] || s == std::string(1, "XYZ"[axis])) {
-        why = "POINT:Y_SCREEN " + p->as_string();
-        return axis;
+    for (int a = 0; a < 3; ++a)
+      if (s == std::string("+") + "XYZ"[a] || s == std::string(1, "XYZ"[a])) {
+        y_screen = markers::vertical_choice{static_cast<axis>(a), "POINT:Y_SCREEN " + p->as_string()};
+        break;
       }
   }
-  why = "default";
-  return 2;
+  return markers::detect_vertical(t.rec.points, y_screen);
 }
 
 /// A rate as people write it ("100", "107.5").
@@ -335,9 +219,9 @@ std::string dump(const nlohmann::json& j) { return json_text(j, -1, true); }
 
 /// The page's data block: JSON safe inside <script> ('<' escaped, so no "</script>").
 std::string data_json(const std::vector<take>& takes, const std::vector<part>& parts, const std::string& title,
-                      int vertical, double trail_seconds) {
+                      axis vertical, double trail_seconds) {
   std::string out = "{\"title\":" + dump(title) + ",\"rate\":" + dump(takes[0].rec.points.rate()) +
-                    ",\"vertical\":" + std::to_string(vertical) + ",\"trail_seconds\":" + dump(trail_seconds) +
+                    ",\"vertical\":" + std::to_string(static_cast<int>(vertical)) + ",\"trail_seconds\":" + dump(trail_seconds) +
                     ",\"parts\":[";
   for (std::size_t i = 0; i < parts.size(); ++i)
     out += (i ? "," : "") + dump({{"kind", parts[i].kind},
@@ -406,13 +290,13 @@ void write_view(const view_request& r, std::ostream& log) {
   }
   add_user_links(takes, r.links);
   const auto parts = r.annotations.empty() ? std::vector<part>{} : read_annotations(r.annotations, takes[0]);
-  std::string why = "--vertical";
-  const int vertical = r.vertical == "auto" ? detect_vertical(takes[0], why) : r.vertical[0] - 'x';
+  const markers::vertical_choice up =
+      r.vertical == "auto" ? detect_vertical(takes[0]) : markers::vertical_choice{axis_named(r.vertical), "--vertical"};
   const std::string title = r.title.empty() ? default_title : r.title;
 
   std::string page(generated::player_html);
   fill_in(page, "@GAPLESS_TITLE@", html_escape(title));
-  fill_in(page, "@GAPLESS_DATA@", data_json(takes, parts, title, vertical, r.trail));
+  fill_in(page, "@GAPLESS_DATA@", data_json(takes, parts, title, up.vertical, r.trail));
   std::ofstream file(r.out, std::ios::binary);
   file << page;
   file.close();
@@ -422,7 +306,7 @@ void write_view(const view_request& r, std::ostream& log) {
   size << std::fixed << std::setprecision(1) << double(page.size()) / 1e6 << " MB";
   log << "wrote " << r.out << " (" << size.str() << "): " << takes.size()
             << (takes.size() == 1 ? " take" : " takes") << " at " << takes[0].rec.points.rate()
-            << " Hz, vertical axis " << "xyz"[vertical] << " (" << why << ")\n";
+            << " Hz, vertical axis " << "xyz"[static_cast<int>(up.vertical)] << " (" << up.reason << ")\n";
   for (const auto& t : takes) {
     log << "  " << t.label << ": " << t.rec.points.frames() << " frames, " << t.names.size() << " markers, "
               << t.links.size() << " links, trails on";

@@ -161,11 +161,11 @@ int run(int argc, char** argv) {
             index_type n = 0;
             bool complete_fill = true;
             for (index_type r = tr.begin; r < tr.end; ++r) {
-              if (result.filled.is_gap(r, tr.marker)) {
+              if (result.clip.is_gap(r, tr.marker)) {
                 complete_fill = false;
                 break;
               }
-              sum += (result.filled.position(r, tr.marker) - c.position(r, tr.marker)).norm();
+              sum += (result.clip.position(r, tr.marker) - c.position(r, tr.marker)).norm();
               ++n;
             }
             // A trial the method declines (leaves NaN) is not in its mean; the table shows

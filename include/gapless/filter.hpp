@@ -10,6 +10,7 @@
 #include "gapless/filter/filtfilt.hpp"
 #include "gapless/filter/hampel.hpp"
 #include "gapless/filter/moving_median.hpp"
+#include "gapless/filter/noise.hpp"
 #include "gapless/filter/residual_analysis.hpp"
 #include "gapless/filter/smoothing_spline.hpp"
 #include "gapless/filter/sos.hpp"

@@ -53,7 +53,8 @@
   GAPLESS_FILL_INSTANCE(R, pca)                                                                                        \
   GAPLESS_FILL_INSTANCE(R, affine)                                                                                     \
   GAPLESS_FILL_INSTANCE(R, automatic)                                                                                  \
-  GAPLESS_INSTANCE fill::relabel_result<R> fill::repair_labels<R>(const clip<R>&, const fill::relabel_options&);      \
+  GAPLESS_INSTANCE markers::relabel_result<R> markers::repair_labels<R>(const clip<R>&,                                \
+                                                                        const markers::relabel_options&);              \
   GAPLESS_INSTANCE fill::virtual_marker_result<R> fill::add_virtual_marker<R>(const clip<R>&,                         \
                                                                              const fill::virtual_marker&);            \
   GAPLESS_INSTANCE filter::filter_result<R> filter::filtfilt<R>(const clip<R>&, const filter::sos<R>&,                \

@@ -12,4 +12,5 @@
 #include "gapless/splice/duration.hpp"
 #include "gapless/splice/motion.hpp"
 #include "gapless/splice/rigid_projected.hpp"
+#include "gapless/splice/sign.hpp"
 #include "gapless/splice/transition.hpp"

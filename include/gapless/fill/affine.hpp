@@ -17,8 +17,8 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/distance.hpp"
-#include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
+#include "gapless/fill/predicted.hpp"
 #include "gapless/fill/report.hpp"
 
 namespace gapless::fill {
@@ -28,6 +28,13 @@ namespace gapless::fill {
 /// the body's pose; with skin sliding and joints bending it is nearly so. The weights are the
 /// least-squares fit over the rows around the gap where the marker and its donors are all
 /// valid, with a ridge term for nearly coplanar donors.
+///
+/// `fill_gaps(raw, affine{})` (predicted.hpp): interior gaps meet the valid samples at both
+/// ends (the mismatch is blended out linearly); edge gaps keep their one boundary's offset.
+/// Gaps with fewer than two donors valid over the gap and its boundary rows (or a given donor
+/// missing there), or fewer than max(donors, 10) training rows, are declined (NaN,
+/// `method_declined`). Throws `gapless::invalid_argument` for an unknown donor name or bad
+/// options.
 struct affine {
   /// The donors by name; empty: for every gap, the `max_donors` markers nearest to the missing
   /// one (mean distance over the clip) that are valid over the gap and its boundary rows,
@@ -47,7 +54,7 @@ struct affine {
 namespace detail {
 
 /// The affine rebuild of a gap of `raw` (see `affine`), as the callable
-/// `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes. The markers'
+/// `(m, gap, rows) → optional<prediction>` of a predictor. The markers'
 /// nearness order is computed at the first call for each marker.
 template <class Real>
 auto affine_predictor(const clip<Real>& raw, const affine& method) {
@@ -67,7 +74,7 @@ auto affine_predictor(const clip<Real>& raw, const affine& method) {
     std::vector<index_type> nearest;
   };
   auto cache = std::make_shared<state>();
-  return [&raw, method, given, cache](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
+  return [&raw, method, given, cache](index_type m, const gap& g, const gap_rows& rows) -> std::optional<prediction<Real>> {
     const index_type context =
         std::clamp<index_type>(method.context_gaps * g.size(), method.min_context_rows, method.max_context_rows);
     const index_type lo = std::max<index_type>(0, g.begin - context), hi = std::min<index_type>(raw.frames(), g.end + context);
@@ -146,20 +153,15 @@ auto affine_predictor(const clip<Real>& raw, const affine& method) {
 
 } // namespace detail
 
-/// Fills every gap of `raw` by affine combination (see `affine`). Interior gaps meet the valid
-/// samples at both ends (the mismatch is blended out linearly); edge gaps keep their one
-/// boundary's offset. Gaps with fewer than two donors valid over the gap and its boundary
-/// rows (or a given donor missing there), or fewer than max(donors, 10) training rows, are
-/// declined (NaN, `method_declined`).
-///
-/// Throws `gapless::invalid_argument` for an unknown donor name or bad options.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const affine& method, const fill_options& options = {}) {
-  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
-    return detail::fill_across_markers(
-        points, method.donors.empty() ? std::string("affine (automatic donors)") : std::string("affine (given donors)"), o, 1,
-        detail::affine_predictor(points, method));
-  });
+/// The affine rebuild of a gap, as a predictor (predicted.hpp).
+template <class Real>
+auto predictor(const clip<Real>& raw, const affine& method, const fill_options& = {}) {
+  return detail::affine_predictor(raw, method);
+}
+
+/// "affine (automatic donors)" or "affine (given donors)", for the report.
+inline std::string method_label(const affine& method) {
+  return method.donors.empty() ? "affine (automatic donors)" : "affine (given donors)";
 }
 
 } // namespace gapless::fill

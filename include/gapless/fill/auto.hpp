@@ -12,7 +12,9 @@
 /// combined by a weighted mean. Its weights measure how well each recovery keeps the distances
 /// to neighbouring markers; here they are 1 / the mean squared error on artificial gaps cut
 /// into the recording itself. The candidates cite their own sources (pattern.hpp, rigid.hpp,
-/// pca.hpp and the interpolants' headers); affine.hpp follows no published method.
+/// pca.hpp and the interpolants' headers); affine.hpp follows no published method. The
+/// ranking, choice and weighted mean are core/validated_blend.hpp's, shared with
+/// `splice::automatic`.
 
 #include <algorithm>
 #include <array>
@@ -20,6 +22,7 @@
 #include <concepts>
 #include <limits>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -28,11 +31,13 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/distance.hpp"
+#include "gapless/core/validated_blend.hpp"
 #include "gapless/fill/affine.hpp"
 #include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
 #include "gapless/fill/pattern.hpp"
 #include "gapless/fill/pca.hpp"
+#include "gapless/fill/predicted.hpp"
 #include "gapless/fill/report.hpp"
 #include "gapless/fill/rigid.hpp"
 #include "gapless/interp/akima.hpp"
@@ -42,9 +47,26 @@
 
 namespace gapless::fill {
 
-/// The automatic method. Candidates: not-a-knot spline, Akima, pchip, quintic spline
-/// (channel-wise), pattern, rigid body, PCA and affine combination (each with its defaults).
-struct automatic {
+namespace detail {
+
+/// The quintic spline through 16 valid knots on each side of the gap instead of 48: a knot's
+/// influence decays by ≈ 0.43 per knot, so farther ones move the fill by less than 1e-5 of
+/// the data (see `quintic_spline::support_radius`), at a third of the cost.
+template <class Real>
+struct near_quintic : interp::quintic_spline<Real> {
+  using interp::quintic_spline<Real>::quintic_spline;
+  static constexpr std::size_t support_radius = 16;
+};
+
+} // namespace detail
+
+/// The automatic method over the candidate methods `Candidates`: each a `predicting_method`
+/// (predicted.hpp) — pattern, rigid body, PCA, affine, a channel-wise method
+/// (`channelwise_of<F>` for any scalar, or `channelwise<F>` for one), or a method of your own.
+/// The order of the list breaks ties and, where no trial gap fits, is the order in which the
+/// candidates are tried. `automatic` is the default list; `automatic{}.with(mine{})` adds to it.
+template <class... Candidates>
+struct automatic_of {
   /// Artificial gaps per real gap on which the candidates are scored.
   index_type validation_gaps = 4;
   /// How many of the best-scoring candidates are averaged (1: the best alone).
@@ -56,57 +78,60 @@ struct automatic {
   index_type max_context_rows = 1500;
   /// The other markers the candidates may use: the nearest this many (mean distance).
   index_type neighbours = 15;
+  /// The candidates, with their settings.
+  std::tuple<Candidates...> candidates{};
   static constexpr const char* name = "auto";
+
+  /// The same method with `more` candidates after these.
+  template <class... More>
+  automatic_of<Candidates..., More...> with(More... more) const {
+    return {validation_gaps, combine, context_gaps, min_context_rows, max_context_rows, neighbours,
+            std::tuple_cat(candidates, std::make_tuple(std::move(more)...))};
+  }
 };
+
+/// The automatic method with its default candidates: affine combination, rigid body, PCA,
+/// pattern, and channel-wise not-a-knot spline, Akima, pchip and quintic spline (each with
+/// its defaults).
+using automatic = automatic_of<affine, rigid_body, pca, pattern, channelwise_of<interp::cubic_spline>,
+                               channelwise_of<interp::akima>, channelwise_of<interp::pchip>,
+                               channelwise_of<detail::near_quintic>>;
 
 namespace detail {
 
-inline constexpr std::array<const char*, 8> auto_candidate_names{"spline", "akima", "pchip", "quintic", "pattern", "rigid", "pca", "affine"};
-
-/// The quintic spline through 16 valid knots on each side of the gap instead of 48: a knot's
-/// influence decays by ≈ 0.43 per knot, so farther ones move the fill by less than 1e-5 of
-/// the data (see `quintic_spline::support_radius`), at a third of the cost.
-template <class Real>
-struct near_quintic : interp::quintic_spline<Real> {
-  using interp::quintic_spline<Real>::quintic_spline;
-  static constexpr std::size_t support_radius = 16;
-};
-
-/// The channel-wise candidates' predictors over `c` (spline, Akima, pchip, quintic): they see
-/// only the marker to fill.
-template <class Real>
-auto channelwise_candidates(const clip<Real>& c, const fill_options& o) {
-  return std::make_tuple(channelwise_predictor(c, channelwise<interp::cubic_spline<Real>>{}, o),
-                         channelwise_predictor(c, channelwise<interp::akima<Real>>{}, o),
-                         channelwise_predictor(c, channelwise<interp::pchip<Real>>{}, o),
-                         channelwise_predictor(c, channelwise<near_quintic<Real>>{}, o));
-}
-inline constexpr std::size_t channelwise_candidate_count = 4;
-
-/// The candidates across markers over `c` (pattern, rigid body, PCA, affine), marker 0 the one
-/// to fill.
-template <class Real>
-auto across_marker_candidates(const clip<Real>& c) {
-  std::vector<bool> first_only(static_cast<std::size_t>(c.markers()), false);
-  first_only[0] = true;
-  return std::make_tuple(pattern_predictor(c, pattern{}), rigid_predictor(c, rigid_body{}), pca_predictor(c, pca{}, first_only),
-                         affine_predictor(c, affine{}));
+/// A candidate as a method for `clip<Real>`: `channelwise_of<F>` becomes `channelwise<F<Real>>`.
+template <class Real, class Method>
+auto for_scalar(const Method& method) {
+  if constexpr (requires { typename Method::template method<Real>; })
+    return typename Method::template method<Real>{};
+  else
+    return method;
 }
 
-/// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
-/// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first.
+/// Whether a method reads only the marker it fills: such candidates are scored on one trial
+/// gap at a time; the others see every trial gap at once (each builds its model once).
+template <class Method>
+inline constexpr bool own_channel_only = false;
+template <class F>
+inline constexpr bool own_channel_only<channelwise<F>> = true;
+
+/// Adds to `out` windows of `validation_windows` until it holds `count`, with every marker of
+/// `*present` valid too (when given).
 template <class Real>
-std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi,
-                                    index_type count) {
+void add_trial_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi, index_type count,
+                       const std::vector<index_type>* present, std::vector<gap>& out) {
   const index_type length = avoid.size(), apart = 2;
-  std::vector<gap> out;
   const auto clear_of = [&](index_type b, const gap& w) { return b + length + apart <= w.begin || w.end + apart <= b; };
   const auto usable = [&](index_type b) {
     if (b - 1 < lo || b + length >= hi || !clear_of(b, avoid)) return false;
     for (const gap& w : out)
       if (!clear_of(b, w)) return false;
-    for (index_type r = b - 1; r <= b + length; ++r)
+    for (index_type r = b - 1; r <= b + length; ++r) {
       if (c.is_gap(r, m)) return false;
+      if (present)
+        for (const index_type j : *present)
+          if (c.is_gap(r, j)) return false;
+    }
     return true;
   };
   const index_type step = std::max<index_type>(1, length / 2);
@@ -116,31 +141,52 @@ std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap
     if (usable(left)) out.push_back({left, left + length, gap_kind::interior});
     if (static_cast<index_type>(out.size()) < count && usable(right)) out.push_back({right, right + length, gap_kind::interior});
   }
+}
+
+/// Trial gaps: the first `fair` of `windows` are where the markers valid over the real gap
+/// are valid too; the others only where the marker is.
+struct trial_gaps {
+  std::vector<gap> windows;
+  std::size_t fair = 0;
+};
+
+/// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
+/// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first:
+/// first those where the markers `present` (valid over the real gap) are valid too — there
+/// every candidate has the donors it has for the real gap — then, up to `count`, those where
+/// only m is.
+template <class Real>
+trial_gaps validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi,
+                              index_type count, const std::vector<index_type>& present) {
+  trial_gaps out;
+  add_trial_windows(c, m, avoid, lo, hi, count, &present, out.windows);
+  out.fair = out.windows.size();
+  add_trial_windows(c, m, avoid, lo, hi, count, nullptr, out.windows);
   return out;
 }
 
-/// Calls `fn(k, predictor)` for every candidate of the tuple, k counting from `first`.
-template <class Tuple, class Fn>
-void for_each_candidate(Tuple& predictors, std::size_t first, Fn&& fn) {
-  std::apply([&](auto&... p) {
-    std::size_t k = first;
-    (fn(k++, p), ...);
-  }, predictors);
-}
-
-} // namespace detail
-
-namespace detail {
-
-template <class Real>
-fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic& method, const fill_options& options) {
+template <class Real, class... Candidates>
+fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candidates...>& method, const fill_options& options) {
   gapless::detail::expects(method.validation_gaps >= 0 && method.combine >= 1 && method.neighbours >= 1, [&] {
     return "auto fill: validation_gaps = " + std::to_string(method.validation_gaps) + ", combine = " +
            std::to_string(method.combine) + ", neighbours = " + std::to_string(method.neighbours) +
            "; expected validation_gaps >= 0, combine >= 1 and neighbours >= 1";
   });
   using point = typename clip<Real>::point;
-  constexpr std::size_t candidates = detail::auto_candidate_names.size();
+  const auto methods = std::apply([](const auto&... c) { return std::make_tuple(for_scalar<Real>(c)...); }, method.candidates);
+  using methods_type = std::remove_const_t<decltype(methods)>;
+  constexpr std::size_t count = std::tuple_size_v<methods_type>;
+  static_assert(count > 0, "automatic_of: give at least one candidate");
+  static_assert([]<std::size_t... I>(std::index_sequence<I...>) {
+    return (predicting_method<std::tuple_element_t<I, methods_type>, Real> && ...);
+  }(std::make_index_sequence<count>{}), "automatic_of: every candidate must be a predicting_method (fill/predicted.hpp)");
+  const auto candidate_names =
+      std::apply([](const auto&... m) { return std::array<std::string, count>{std::string(m.name)...}; }, methods);
+  const auto own_channel =
+      std::apply([](const auto&... m) { return std::array<bool, count>{own_channel_only<std::decay_t<decltype(m)>>...}; }, methods);
+  const auto predictors_over = [&](const clip<Real>& c, const fill_options& o) {
+    return std::apply([&](const auto&... m) { return std::make_tuple(predictor(c, m, o)...); }, methods);
+  };
   // Mean distances between markers over up to ~200 rows, for the neighbour lists.
   const index_type step = std::max<index_type>(1, raw.frames() / 200);
   const auto neighbours_of = [&](index_type m) {
@@ -154,7 +200,7 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic& method,
   index_type cached_marker = -1;
   std::vector<std::string> local_markers;
   return detail::fill_across_markers(
-      raw, "auto", options, 1, [&](index_type m, const gap& g, const detail::span_rows& rows) -> std::optional<detail::prediction<Real>> {
+      raw, "auto", options, 1, [&](index_type m, const gap& g, const gap_rows& rows) -> std::optional<prediction<Real>> {
         if (m != cached_marker) cached_marker = m, local_markers = neighbours_of(m);
         const index_type context =
             std::clamp<index_type>(method.context_gaps * g.size(), method.min_context_rows, method.max_context_rows);
@@ -162,99 +208,92 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic& method,
         const clip<Real> original = raw.sub_clip(lo, hi).select_markers(local_markers); // marker 0 is m
         clip<Real> local = original; // with the trial gaps cut
         const gap real{g.begin - lo, g.end - lo, g.kind};
-        const detail::span_rows real_rows{rows.lo - lo, rows.hi - lo};
-        std::vector<index_type> co_missing; // missing anywhere over the real gap and its boundary rows
+        const gap_rows real_rows{rows.lo - lo, rows.hi - lo};
+        std::vector<index_type> co_missing, present; // missing anywhere over the real gap and its boundary rows, or not
         for (index_type j = 1; j < local.markers(); ++j)
-          if (!detail::valid_over(local, j, real_rows.lo, real_rows.hi)) co_missing.push_back(j);
-        const auto windows = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps);
-        // Every candidate rebuilds each trial gap and is scored there. The channel-wise ones
-        // see one trial cut at a time (their knots are the marker's own samples around it);
-        // the ones across markers see every trial cut at once, so that each builds its model
-        // once (PCA learns from none of the trial rows).
+          (detail::valid_over(local, j, real_rows.lo, real_rows.hi) ? present : co_missing).push_back(j);
+        const auto trials_cut = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps, present);
+        const std::vector<gap>& windows = trials_cut.windows;
         fill_options o = options;
-        o.markers.clear();
-        std::array<double, candidates> score{};
-        std::array<std::optional<std::vector<point>>, candidates> fill{};
-        const auto score_on = [&](const clip<Real>& trial, std::size_t k, auto& predict, const gap& w) {
+        o.markers = {local.marker_name(0)}; // the one marker the candidates fill
+        // Every candidate rebuilds each trial gap and is scored there: the ones that read only
+        // the marker see one trial cut at a time (their knots are its own samples around it);
+        // the others see every trial cut at once, with the markers missing during the real gap
+        // cut too, so that each builds its model once (PCA learns from none of the trial rows).
+        // A candidate that cannot rebuild a fair trial (one with the real gap's donors) is out;
+        // one that cannot rebuild another trial (a donor it needs is missing there, not during
+        // the real gap) is scored on the trials it rebuilt.
+        std::array<double, count> score{};
+        std::array<std::size_t, count> scored{};
+        const auto score_on = [&](std::size_t k, auto& predict, std::size_t t) {
           if (!std::isfinite(score[k])) return;
-          const auto span = detail::prediction_rows(w, trial.frames());
+          const gap& w = windows[t];
+          const auto span = detail::prediction_rows(w, local.frames());
           const auto p = predict(0, w, span);
           if (!p || static_cast<index_type>(p->positions.size()) != span.size()) {
-            score[k] = std::numeric_limits<double>::infinity();
+            if (t < trials_cut.fair) score[k] = std::numeric_limits<double>::infinity();
             return;
           }
-          const auto values = detail::blended(trial, 0, w, span, p->positions);
+          const auto values = detail::blended(local, 0, w, span, p->positions);
           double error = 0;
           for (index_type r = w.begin; r < w.end; ++r)
             error += double((values[static_cast<std::size_t>(r - w.begin)] - original.position(r, 0)).norm());
           error /= double(w.size());
           score[k] += error * error;
+          ++scored[k];
         };
-        auto channelwise_trials = detail::channelwise_candidates(local, o); // they read `local` as it is at each call
-        for (const gap& w : windows) {
+        auto trials = predictors_over(local, o); // they read `local` as it is at each call
+        for (std::size_t t = 0; t < windows.size(); ++t) {
+          const gap& w = windows[t];
           for (index_type r = w.begin; r < w.end; ++r) local.set_gap(r, 0);
-          detail::for_each_candidate(channelwise_trials, 0, [&](std::size_t k, auto& predict) { score_on(local, k, predict, w); });
+          for_each_candidate(trials, [&](std::size_t k, auto& predict) {
+            if (own_channel[k]) score_on(k, predict, t);
+          });
           for (index_type r = w.begin; r < w.end; ++r) local.set_position(r, 0, original.position(r, 0));
         }
-        if (!windows.empty()) {
-          for (const gap& w : windows)
-            for (index_type r = w.begin; r < w.end; ++r) {
-              local.set_gap(r, 0);
-              for (const index_type j : co_missing) local.set_gap(r, j);
-            }
-          auto trial_predictors = detail::across_marker_candidates(local);
-          for (const gap& w : windows)
-            detail::for_each_candidate(trial_predictors, detail::channelwise_candidate_count,
-                                       [&](std::size_t k, auto& predict) { score_on(local, k, predict, w); });
-        }
+        for (const gap& w : windows)
+          for (index_type r = w.begin; r < w.end; ++r) {
+            local.set_gap(r, 0);
+            for (const index_type j : co_missing) local.set_gap(r, j);
+          }
+        for (std::size_t t = 0; t < windows.size(); ++t)
+          for_each_candidate(trials, [&](std::size_t k, auto& predict) {
+            if (!own_channel[k]) score_on(k, predict, t);
+          });
         // The real gap, on the rows as they were (PCA learns from every frame again), by the
-        // best candidates in turn until `combine` have filled it; without trials, the first
-        // of affine, rigid body, PCA, pattern and spline that fills it.
-        std::vector<std::size_t> ranked;
-        if (windows.empty()) {
-          for (const char* name : {"affine", "rigid", "pca", "pattern", "spline"})
-            for (std::size_t k = 0; k < candidates; ++k)
-              if (detail::auto_candidate_names[k] == std::string(name)) ranked.push_back(k);
-        } else {
-          for (std::size_t k = 0; k < candidates; ++k)
-            if (std::isfinite(score[k])) ranked.push_back(k);
-          std::stable_sort(ranked.begin(), ranked.end(), [&](std::size_t a, std::size_t b) { return score[a] < score[b]; });
-        }
-        const std::size_t wanted = windows.empty() ? 1 : static_cast<std::size_t>(method.combine);
-        std::vector<std::size_t> order;
-        auto channelwise = detail::channelwise_candidates(original, o);
-        auto across = detail::across_marker_candidates(original);
-        for (const std::size_t k : ranked) {
-          if (order.size() >= wanted) break;
-          const auto try_real = [&](std::size_t j, auto& predict) {
+        // best candidates in turn until `combine` have filled it; without trials, by the first
+        // candidate of the list that fills it.
+        std::array<double, count> mse{};
+        for (std::size_t k = 0; k < count; ++k)
+          mse[k] = scored[k] > 0 ? score[k] / double(scored[k]) : std::numeric_limits<double>::infinity();
+        std::array<std::optional<std::vector<point>>, count> fill{};
+        auto real_predictors = predictors_over(original, o);
+        const auto make = [&](std::size_t k) {
+          for_each_candidate(real_predictors, [&](std::size_t j, auto& predict) {
             if (j != k) return;
-            if (const auto p = predict(0, real, real_rows); p && static_cast<index_type>(p->positions.size()) == real_rows.size()) {
-              fill[k] = detail::blended(original, 0, real, real_rows, p->positions);
-              order.push_back(k);
-            }
-          };
-          detail::for_each_candidate(channelwise, 0, try_real);
-          detail::for_each_candidate(across, detail::channelwise_candidate_count, try_real);
-        }
-        if (order.empty()) return std::nullopt;
-        std::vector<double> weight;
-        double total = 0;
-        for (const std::size_t k : order) {
-          const double mse = windows.empty() ? 1.0 : score[k] / double(windows.size());
-          weight.push_back(1.0 / (mse + 1e-6));
-          total += weight.back();
-        }
-        detail::prediction<Real> p;
+            const auto p = predict(0, real, real_rows);
+            if (!p || static_cast<index_type>(p->positions.size()) != real_rows.size()) return;
+            auto values = detail::blended(original, 0, real, real_rows, p->positions);
+            for (index_type r = real.begin; r < real.end; ++r)
+              for (int a = 0; a < 3; ++a)
+                if (std::isnan(original.data()(r, a)) && !std::isfinite(values[static_cast<std::size_t>(r - real.begin)][a]))
+                  return; // a value it would write is not finite: it did not make the fill
+            fill[k] = std::move(values);
+          });
+          return fill[k].has_value();
+        };
+        const auto chosen = choose_blend(count, windows.empty() ? std::span<const double>{} : std::span<const double>(mse),
+                                         static_cast<std::size_t>(method.combine), 1e-6, make);
+        if (chosen.empty()) return std::nullopt;
+        prediction<Real> p;
         std::ostringstream note;
         note.precision(2);
-        for (std::size_t i = 0; i < order.size(); ++i) {
-          weight[i] /= total;
-          note << (i ? " + " : "") << detail::auto_candidate_names[order[i]] << ' ' << std::fixed << weight[i];
-        }
+        for (std::size_t i = 0; i < chosen.size(); ++i)
+          note << (i ? " + " : "") << candidate_names[chosen[i].candidate] << ' ' << std::fixed << chosen[i].weight;
         if (windows.empty()) {
           note << "; no evidence of its error (no room for a trial gap)";
         } else {
-          p.expected_error_mm = std::sqrt(score[order.front()] / double(windows.size()));
+          p.expected_error_mm = std::sqrt(chosen.front().mean_squared_error);
           note << "; expected error " << std::fixed << *p.expected_error_mm << " mm (on " << windows.size()
                << " trial gaps)";
         }
@@ -266,29 +305,29 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic& method,
             p.positions.push_back(raw.position(r, m));
             continue;
           }
-          point sum = point::Zero();
-          for (std::size_t i = 0; i < order.size(); ++i)
-            sum += Real(weight[i]) * (*fill[order[i]])[static_cast<std::size_t>(r - g.begin)];
-          p.positions.push_back(sum);
+          const auto i = static_cast<std::size_t>(r - g.begin);
+          point mean;
+          for (int a = 0; a < 3; ++a)
+            mean[a] = Real(blended_value(chosen, [&](std::size_t c) { return (*fill[chosen[c].candidate])[i][a]; }));
+          p.positions.push_back(mean);
         }
         return p;
       });
 }
 
-
 } // namespace detail
 
-/// Fills every gap of `raw` with the automatic method (see `automatic`). For a gap of marker
-/// m, the candidates work on the rows around it and m's `neighbours` nearest markers:
+/// Fills every gap of `raw` with the automatic method (see `automatic_of`). For a gap of
+/// marker m, the candidates work on the rows around it and m's `neighbours` nearest markers:
 /// `validation_gaps` artificial gaps of its length are cut where m is valid (cutting as well
 /// every marker that is missing during the real gap, so each candidate faces the same missing
 /// donors), each candidate rebuilds them, and the candidates are ranked by their mean squared
 /// 3-D error there; the gap gets the mean of the `combine` best candidates' fills weighted by
-/// 1 / that error. With no room for an artificial gap, the first of affine, rigid body, PCA,
-/// pattern and spline that fills the gap is used. The report's note names the candidates used and
-/// their weights.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic& method, const fill_options& options = {}) {
+/// 1 / (that error + 1e-6 mm²). With no room for an artificial gap, the first candidate of the
+/// list that fills the gap is used (by default: affine, rigid body, PCA, pattern, spline).
+/// The report's note names the candidates used and their weights.
+template <std::floating_point Real, class... Candidates>
+fill_result<Real> fill_gaps(const clip<Real>& raw, const automatic_of<Candidates...>& method, const fill_options& options = {}) {
   return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
     return detail::fill_automatic(points, method, o);
   });

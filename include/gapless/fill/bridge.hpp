@@ -26,9 +26,9 @@ template <std::floating_point Real, class Method, class ClipFilter>
 filter::filter_result<Real> bridged(const clip<Real>& in, const Method& method, const fill_options& options,
                                     ClipFilter&& clip_filter) {
   auto filled = fill_gaps(in, method, options);
-  filter::filter_result<Real> result = clip_filter(std::as_const(filled.filled));
+  filter::filter_result<Real> result = clip_filter(std::as_const(filled.clip));
   result.report.bridged_gaps = filled.report.filled_gaps();
-  Real* out = result.filtered.data().data();
+  Real* out = result.clip.data().data();
   const Real* original = in.data().data();
   for (index_type i = 0; i < in.data().size(); ++i)
     if (std::isnan(original[i])) out[i] = original[i];

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
-#include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
+#include "gapless/fill/predicted.hpp"
 #include "gapless/fill/report.hpp"
 
 namespace gapless::fill {
@@ -30,6 +30,14 @@ namespace gapless::fill {
 /// missing marker stays the most constant over the rows around the gap (least mean squared
 /// deviation of F − D from its mean, on each side separately, over up to
 /// `detail::context_rows(gap)` rows per side where both are valid).
+///
+/// `fill_gaps(raw, pattern{})` (predicted.hpp): over the gap's rows the marker gets the
+/// donor's positions plus an offset that goes linearly from its offset at the row before the
+/// gap to its offset at the row after (Nexus's lin_F + D − lin_D). A gap whose donor is
+/// missing anywhere over the gap or at its boundary rows is declined (stays NaN, reported
+/// `method_declined`), as is a gap with no candidate donor. Edge gaps (under `hold` or
+/// `extrapolate`) keep the one offset they have. Throws `gapless::invalid_argument` when the
+/// explicit donor is not a marker of the clip.
 struct pattern {
   std::string donor = {};
   static constexpr const char* name = "pattern";
@@ -58,26 +66,23 @@ double offset_variation(const clip<Real>& c, index_type f, index_type d, const g
 
 } // namespace detail
 
-namespace detail {
-
-/// The pattern rebuild of a gap of `raw` (see `fill_gaps(clip, pattern, options)`), as the
-/// callable `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes.
+/// The pattern rebuild of a gap of `raw` (see `pattern`), as a predictor (predicted.hpp).
 /// Throws `gapless::invalid_argument` when the explicit donor is not a marker of `raw`.
 template <class Real>
-auto pattern_predictor(const clip<Real>& raw, const pattern& method) {
+auto predictor(const clip<Real>& raw, const pattern& method, const fill_options& = {}) {
   std::optional<index_type> explicit_donor;
-  if (!method.donor.empty()) explicit_donor = marker_indices(raw, {method.donor}, "pattern fill").front();
-  return [&raw, explicit_donor](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
+  if (!method.donor.empty()) explicit_donor = detail::marker_indices(raw, {method.donor}, "pattern fill").front();
+  return [&raw, explicit_donor](index_type m, const gap& g, const gap_rows& rows) -> std::optional<prediction<Real>> {
     std::optional<index_type> donor = explicit_donor;
     if (!donor) {
       double best = std::numeric_limits<double>::infinity();
       for (index_type d = 0; d < raw.markers(); ++d) {
-        if (d == m || !valid_over(raw, d, rows.lo, rows.hi)) continue;
-        const double score = offset_variation(raw, m, d, g);
+        if (d == m || !detail::valid_over(raw, d, rows.lo, rows.hi)) continue;
+        const double score = detail::offset_variation(raw, m, d, g);
         if (score < best) best = score, donor = d;
       }
     }
-    if (!donor || *donor == m || !valid_over(raw, *donor, rows.lo, rows.hi)) return std::nullopt;
+    if (!donor || *donor == m || !detail::valid_over(raw, *donor, rows.lo, rows.hi)) return std::nullopt;
     prediction<Real> p{{}, "donor " + raw.marker_name(*donor)};
     p.positions.reserve(static_cast<std::size_t>(rows.size()));
     for (index_type r = rows.lo; r <= rows.hi; ++r) p.positions.push_back(raw.position(r, *donor));
@@ -85,23 +90,9 @@ auto pattern_predictor(const clip<Real>& raw, const pattern& method) {
   };
 }
 
-} // namespace detail
-
-/// Fills every gap of `raw` by pattern fill: over the gap's rows the marker gets the donor's
-/// positions plus an offset that goes linearly from its offset at the row before the gap to
-/// its offset at the row after (Nexus's lin_F + D − lin_D). A gap whose donor is missing
-/// anywhere over the gap or at its boundary rows is declined (stays NaN, reported
-/// `method_declined`), as is a gap with no candidate donor. Edge gaps (under `hold` or
-/// `extrapolate`) keep the one offset they have.
-///
-/// Throws `gapless::invalid_argument` when the explicit donor is not a marker of `raw`.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const pattern& method, const fill_options& options = {}) {
-  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
-    return detail::fill_across_markers(
-        points, method.donor.empty() ? std::string("pattern (automatic donor)") : "pattern (donor " + method.donor + ")", o, 1,
-        detail::pattern_predictor(points, method));
-  });
+/// "pattern (automatic donor)" or "pattern (donor D)", for the report.
+inline std::string method_label(const pattern& method) {
+  return method.donor.empty() ? std::string("pattern (automatic donor)") : "pattern (donor " + method.donor + ")";
 }
 
 } // namespace gapless::fill

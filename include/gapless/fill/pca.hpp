@@ -26,13 +26,21 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
-#include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
+#include "gapless/fill/predicted.hpp"
 #include "gapless/fill/report.hpp"
 
 namespace gapless::fill {
 
 /// The PCA method and the paper's parameters (defaults as published).
+///
+/// `fill_gaps(raw, pca{})` (predicted.hpp): for each marker with gaps, the principal
+/// components of the normalised, distance-weighted coordinates over the complete frames, and
+/// its missing coordinates rebuilt from the other markers through them. Gaps of markers with
+/// too few complete frames, or fewer than two other markers to learn from, are declined
+/// (NaN, `method_declined`). With `blend_ends` (the default) the filled trajectory meets the
+/// valid samples at both ends of an interior gap; edge gaps keep the offset at their one
+/// boundary.
 struct pca {
   /// σ of the distance weights exp(−d²/(2σ²)), d the mean distance to the missing marker (mm).
   double weight_scale_mm = 200;
@@ -238,8 +246,8 @@ std::optional<Matrix> pca_reconstruct(const pca_frame& f, index_type i, const st
 
 namespace detail {
 
-/// The PCA rebuild of a gap of `raw` (see `fill_gaps(clip, pca, options)`), as the callable
-/// `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes. The model of a
+/// The PCA rebuild of a gap of `raw` (see `pca`), as the callable `(m, gap, rows) →
+/// optional<prediction>` of a predictor. The model of a
 /// marker is built at the first call for it, from `raw` as it is then, and rebuilds every gap
 /// of that marker; `to_fill` names the markers whose distances are needed. Nothing is
 /// computed before the first call.
@@ -264,7 +272,7 @@ auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<b
   };
   auto cache = std::make_shared<state>();
   cache->to_fill = to_fill;
-  return [&raw, method, cache](index_type m, const gap&, const span_rows& rows) -> std::optional<prediction<Real>> {
+  return [&raw, method, cache](index_type m, const gap&, const gap_rows& rows) -> std::optional<prediction<Real>> {
     state& st = *cache;
     if (m != st.marker) { // one reconstruction per marker, of all its gap rows and their boundary rows
       st.marker = m;
@@ -291,19 +299,11 @@ auto pca_predictor(const clip<Real>& raw, const pca& method, const std::vector<b
 
 } // namespace detail
 
-/// Fills every gap of `raw` by PCA (see `pca`): for each marker with gaps, the principal
-/// components of the normalised, distance-weighted coordinates over the complete frames, and
-/// its missing coordinates rebuilt from the other markers through them. Gaps of markers with
-/// too few complete frames, or fewer than two other markers to learn from, are declined
-/// (NaN, `method_declined`). With `blend_ends` (the default) the filled trajectory meets the
-/// valid samples at both ends of an interior gap; edge gaps keep the offset at their one
-/// boundary.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const pca& method, const fill_options& options = {}) {
-  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
-    return detail::fill_across_markers(points, "pca", o, 1,
-                                       detail::pca_predictor(points, method, detail::selected_markers(points, o)));
-  });
+/// The PCA rebuild of a gap, as a predictor (predicted.hpp); the markers `options` selects are
+/// the ones whose distances the model needs.
+template <class Real>
+auto predictor(const clip<Real>& raw, const pca& method, const fill_options& options = {}) {
+  return detail::pca_predictor(raw, method, detail::selected_markers(raw, options));
 }
 
 } // namespace gapless::fill

@@ -272,7 +272,7 @@ void check_plausibility(const clip<Real>& raw, fill_result<Real>& result, const 
                                o.acceleration_allowance_mm_s2 >= 0,
                            [] { return std::string("plausibility_options: quantile must be in (0, 1], margins above 0, "
                                                    "windows, ranges, limits and slack at least 0"); });
-  gapless::detail::expects(raw.frames() == result.filled.frames() && raw.markers() == result.filled.markers(), [] {
+  gapless::detail::expects(raw.frames() == result.clip.frames() && raw.markers() == result.clip.markers(), [] {
     return std::string("check_plausibility: the filled clip does not have the raw clip's shape");
   });
   // Pass 1: each fill against its marker's own data and its measured rigid neighbours.
@@ -289,13 +289,13 @@ void check_plausibility(const clip<Real>& raw, fill_result<Real>& result, const 
   };
   const auto revert = [&](std::size_t k) {
     const gap_record& record = result.report.gaps[k];
-    result.filled.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3) =
+    result.clip.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3) =
         raw.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3);
   };
   for (std::size_t k = 0; k < result.report.gaps.size(); ++k) {
     const gap_record& record = result.report.gaps[k];
     if (record.outcome != gap_outcome::filled || record.marker_index < 0) continue;
-    if (auto why = detail::implausibility(raw, result.filled, record.marker_index, record.gap, evidence_for(record.marker_index), o))
+    if (auto why = detail::implausibility(raw, result.clip, record.marker_index, record.gap, evidence_for(record.marker_index), o))
       failed.emplace_back(k, std::move(*why));
     else
       passed.push_back(k);
@@ -307,13 +307,13 @@ void check_plausibility(const clip<Real>& raw, fill_result<Real>& result, const 
   for (const auto& f : failed) {
     if (o.keep_implausible) {
       const gap_record& record = result.report.gaps[f.first];
-      aside.emplace_back(result.filled.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3));
+      aside.emplace_back(result.clip.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3));
     }
     revert(f.first);
   }
   for (const std::size_t k : passed) {
     const gap_record& record = result.report.gaps[k];
-    if (auto why = detail::rigid_violation(raw, result.filled, record.marker_index, record.gap,
+    if (auto why = detail::rigid_violation(raw, result.clip, record.marker_index, record.gap,
                                            evidence_for(record.marker_index), o, true))
       failed.emplace_back(k, std::move(*why));
   }
@@ -325,7 +325,7 @@ void check_plausibility(const clip<Real>& raw, fill_result<Real>& result, const 
       record.outcome = gap_outcome::implausible;
       revert(k);
     } else if (i < failed_first) {
-      result.filled.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3) = aside[i];
+      result.clip.data().block(record.gap.begin, 3 * record.marker_index, record.gap.size(), 3) = aside[i];
     }
   }
 }

@@ -4,12 +4,14 @@
 /// What a gap filler did: one record per gap, filled or not and why. Shared by every filling
 /// method.
 
+#include <concepts>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/gaps.hpp"
+#include "gapless/core/result.hpp"
 
 namespace gapless::fill {
 
@@ -86,11 +88,9 @@ private:
   }
 };
 
-/// A filled clip and the report of how it was filled.
-template <class Real>
-struct fill_result {
-  clip<Real> filled;
-  fill_report report;
-};
+/// A filled clip (`.clip`) and the report of how it was filled (`.report`): the shape every
+/// clip stage returns (core/result.hpp).
+template <std::floating_point Real>
+using fill_result = gapless::result<Real, fill_report>;
 
 } // namespace gapless::fill

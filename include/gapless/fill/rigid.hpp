@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
-#include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
+#include "gapless/fill/predicted.hpp"
 #include "gapless/fill/report.hpp"
 #include "gapless/geometry/rigid.hpp"
 
@@ -39,6 +39,16 @@ namespace gapless::fill {
 /// around the gap (standard deviation over up to `detail::context_rows(gap)` rows per side),
 /// skipping a candidate that would leave the first three nearly collinear; a fourth or later
 /// donor only when its variation is at most 2 × the third's + 0.5 mm.
+///
+/// `fill_gaps(raw, rigid_body{})` (predicted.hpp): the filled positions meet the valid samples
+/// at both ends of an interior gap exactly: the marker's place in the donors' frame is
+/// interpolated between the two ends rather than frozen at one. Gaps where
+/// fewer than three donors are valid over the gap and its boundary rows are declined (NaN,
+/// `method_declined`); edge gaps (under `hold` or `extrapolate`) keep the place the marker
+/// has in the donors' frame at their one boundary.
+///
+/// Throws `gapless::invalid_argument` for an explicit donor list of fewer than three markers,
+/// with an unknown name, or naming a marker twice.
 struct rigid_body {
   std::vector<std::string> donors = {};
   index_type max_donors = 4;
@@ -79,7 +89,7 @@ double distance_to_line(const Point& p, const Point& a, const Point& b) {
 /// interpolated linearly across the gap, then carried by the donors' pose at every row.
 template <class Real>
 std::vector<typename clip<Real>::point> rigid_prediction(const clip<Real>& raw, index_type m, const gap& g,
-                                                         const span_rows& rows, const std::vector<index_type>& donors) {
+                                                         const gap_rows& rows, const std::vector<index_type>& donors) {
   using point = typename clip<Real>::point;
   using cloud = Eigen::Matrix<Real, 3, Eigen::Dynamic>;
   const auto donors_at = [&](index_type r) {
@@ -111,9 +121,9 @@ std::vector<typename clip<Real>::point> rigid_prediction(const clip<Real>& raw, 
 
 namespace detail {
 
-/// The rigid-body rebuild of a gap of `raw` (see `fill_gaps(clip, rigid_body, options)`), as
-/// the callable `(m, gap, rows) → optional<prediction>` that `fill_across_markers` takes.
-/// Throws `gapless::invalid_argument` for a bad donor list (see `fill_gaps`).
+/// The rigid-body rebuild of a gap of `raw` (see `rigid_body`), as the callable
+/// `(m, gap, rows) → optional<prediction>` of a predictor. Throws `gapless::invalid_argument`
+/// for a bad donor list (see `rigid_body`).
 template <class Real>
 auto rigid_predictor(const clip<Real>& raw, const rigid_body& method) {
   const auto given = marker_indices(raw, method.donors, "rigid-body fill");
@@ -124,7 +134,7 @@ auto rigid_predictor(const clip<Real>& raw, const rigid_body& method) {
   gapless::detail::expects(given.size() > 0 || method.max_donors >= 3, [&] {
     return "rigid-body fill: max_donors = " + std::to_string(method.max_donors) + "; a rigid body needs at least 3";
   });
-  return [&raw, given, max_donors = method.max_donors](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
+  return [&raw, given, max_donors = method.max_donors](index_type m, const gap& g, const gap_rows& rows) -> std::optional<prediction<Real>> {
     std::vector<index_type> donors;
     if (!given.empty()) {
       for (const index_type d : given)
@@ -163,22 +173,15 @@ auto rigid_predictor(const clip<Real>& raw, const rigid_body& method) {
 
 } // namespace detail
 
-/// Fills every gap of `raw` by rigid-body fill (see `rigid_body`). The filled positions meet
-/// the valid samples at both ends of an interior gap exactly: the marker's place in the
-/// donors' frame is interpolated between the two ends rather than frozen at one. Gaps where
-/// fewer than three donors are valid over the gap and its boundary rows are declined (NaN,
-/// `method_declined`); edge gaps (under `hold` or `extrapolate`) keep the place the marker
-/// has in the donors' frame at their one boundary.
-///
-/// Throws `gapless::invalid_argument` for an explicit donor list of fewer than three markers,
-/// with an unknown name, or naming a marker twice.
-template <std::floating_point Real>
-fill_result<Real> fill_gaps(const clip<Real>& raw, const rigid_body& method, const fill_options& options = {}) {
-  return detail::fill_positions(raw, options, [&](const clip<Real>& points, const fill_options& o) {
-    return detail::fill_across_markers(
-        points, method.donors.empty() ? std::string("rigid body (automatic donors)") : std::string("rigid body (given donors)"),
-        o, 1, detail::rigid_predictor(points, method));
-  });
+/// The rigid-body rebuild of a gap, as a predictor (predicted.hpp).
+template <class Real>
+auto predictor(const clip<Real>& raw, const rigid_body& method, const fill_options& = {}) {
+  return detail::rigid_predictor(raw, method);
+}
+
+/// "rigid body (automatic donors)" or "rigid body (given donors)", for the report.
+inline std::string method_label(const rigid_body& method) {
+  return method.donors.empty() ? "rigid body (automatic donors)" : "rigid body (given donors)";
 }
 
 } // namespace gapless::fill

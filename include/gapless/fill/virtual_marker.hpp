@@ -26,6 +26,7 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/error.hpp"
+#include "gapless/core/result.hpp"
 #include "gapless/fill/detail/across_markers.hpp"
 #include "gapless/geometry/rigid.hpp"
 
@@ -47,12 +48,15 @@ struct virtual_marker {
   std::optional<Eigen::Vector3d> reference_position{};
 };
 
-/// The clip with the virtual marker and the rows it could not place.
-template <class Real>
-struct virtual_marker_result {
-  clip<Real> with_marker;
+/// What `add_virtual_marker` reports: the rows it could not place.
+struct virtual_marker_report {
   index_type missing_rows = 0; ///< rows where a donor was missing: the new marker is a gap there
 };
+
+/// The clip with the virtual marker (`.clip`) and its report (`.report`): the shape every clip
+/// stage returns (core/result.hpp).
+template <std::floating_point Real>
+using virtual_marker_result = gapless::result<Real, virtual_marker_report>;
 
 namespace detail {
 
@@ -77,11 +81,11 @@ std::optional<geometry::rigid_transform<Real>> donor_frame(const clip<Real>& c, 
 
 } // namespace detail
 
-/// Adds `marker` to `c` (as its last marker). At every row where all donors are valid its
-/// position follows them (see `virtual_marker`); elsewhere it is a gap, counted in
-/// `missing_rows`. With three or more donors and a reference row, the donors' pose at each row
-/// is the least-squares rigid fit (Kabsch) of all of them to their reference positions; with
-/// an offset, the frame of the first three.
+/// Adds `marker` to `c` (as its last marker) and returns the clip with it. At every row where
+/// all donors are valid its position follows them (see `virtual_marker`); elsewhere it is a
+/// gap, counted in `report.missing_rows`. With three or more donors and a reference row, the
+/// donors' pose at each row is the least-squares rigid fit (Kabsch) of all of them to their
+/// reference positions; with an offset, the frame of the first three.
 ///
 /// Throws `gapless::invalid_argument` when the name is already a marker, a donor is unknown,
 /// there are two donors or none, neither or both of offset and reference are given, the
@@ -134,11 +138,11 @@ virtual_marker_result<Real> add_virtual_marker(const clip<Real>& c, const virtua
   names.push_back(marker.name);
   typename clip<Real>::matrix data(c.frames(), c.data().cols() + 3);
   data.leftCols(c.data().cols()) = c.data();
-  virtual_marker_result<Real> result{clip<Real>(std::move(names), std::move(data), c.time()), 0};
+  virtual_marker_result<Real> result{clip<Real>(std::move(names), std::move(data), c.time()), {}};
   {
     std::vector<point_role> roles = c.roles();
     roles.push_back(point_role::virtual_marker);
-    result.with_marker.set_roles(std::move(roles));
+    result.clip.set_roles(std::move(roles));
   }
   const index_type m = c.markers();
   for (index_type r = 0; r < c.frames(); ++r) {
@@ -155,10 +159,10 @@ virtual_marker_result<Real> add_virtual_marker(const clip<Real>& c, const virtua
       if (const auto frame = detail::donor_frame(c, donors, r)) p = (*frame)(local);
     }
     if (p) {
-      result.with_marker.set_position(r, m, *p);
+      result.clip.set_position(r, m, *p);
     } else {
-      result.with_marker.set_gap(r, m);
-      ++result.missing_rows;
+      result.clip.set_gap(r, m);
+      ++result.report.missing_rows;
     }
   }
   return result;

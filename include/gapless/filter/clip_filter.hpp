@@ -19,6 +19,7 @@
 #include "gapless/core/clip.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/core/gaps.hpp"
+#include "gapless/core/result.hpp"
 #include "gapless/filter/filtfilt.hpp"
 #include "gapless/filter/hampel.hpp"
 #include "gapless/filter/smoothing_spline.hpp"
@@ -64,11 +65,10 @@ struct filter_report {
   std::vector<std::string> left_alone{};
 };
 
-template <class Real>
-struct filter_result {
-  clip<Real> filtered;
-  filter_report report;
-};
+/// A filtered clip (`.clip`) and the filter's report (`.report`): the shape every clip stage
+/// returns (core/result.hpp).
+template <std::floating_point Real>
+using filter_result = gapless::result<Real, filter_report>;
 
 namespace detail {
 
@@ -113,7 +113,7 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
   // read once and written once.
   filter_result<Real> result{clip<Real>(in.marker_names(), typename clip<Real>::matrix(in.frames(), in.data().cols()), in.time()),
                              {std::move(name), 0, 0, {}, {}, {}}};
-  clip<Real>& out = result.filtered;
+  clip<Real>& out = result.clip;
   out.set_roles(in.roles());
 
   const auto thread_count = static_cast<index_type>(std::min<index_type>(options.threads, std::max<index_type>(in.markers(), 1)));
@@ -202,7 +202,7 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
   return result;
 }
 
-/// Zero-phase filtering of a whole clip: `filtfilt(filter, run, padding)` on every valid run
+/// Zero-phase filtering of a whole clip: `filtfilt(run, filter, padding)` on every valid run
 /// of every channel (all the channels sharing a run are filtered together by
 /// `filtfilt_many`). Runs shorter than `minimum_length(filter, padding)` are left and reported.
 template <std::floating_point Real>
@@ -212,16 +212,16 @@ filter_result<Real> filtfilt(const clip<Real>& in, const sos<Real>& filter, cons
   return filter_valid_runs(
       in, "filtfilt (" + std::to_string(filter.size()) + " sections)", minimum,
       [&](std::span<const std::span<const Real>> inputs, std::span<const std::span<Real>> outputs,
-          std::span<std::vector<index_type>>) { filtfilt_many(filter, inputs, outputs, padding); },
+          std::span<std::vector<index_type>>) { filtfilt_many(inputs, outputs, filter, padding); },
       options);
 }
 
 namespace detail {
 
-/// Runs a one-channel despiker on every valid run; `replaced_of(result)` names the indices it
-/// replaced.
-template <class Real, class Despike, class ReplacedOf>
-filter_result<Real> despike_runs(const clip<Real>& in, std::string name, Despike&& despike, ReplacedOf&& replaced_of,
+/// Runs a one-channel despiker (returning `.filtered` and `.replaced`, as `hampel_result` and
+/// `spike_result` do) on every valid run.
+template <class Real, class Despike>
+filter_result<Real> despike_runs(const clip<Real>& in, std::string name, Despike&& despike,
                                  const clip_filter_options& options) {
   return filter_valid_runs(
       in, std::move(name), 1,
@@ -230,7 +230,7 @@ filter_result<Real> despike_runs(const clip<Real>& in, std::string name, Despike
         for (std::size_t c = 0; c < inputs.size(); ++c) {
           auto r = despike(inputs[c]);
           std::copy(r.filtered.begin(), r.filtered.end(), outputs[c].begin());
-          replaced[c] = std::move(replaced_of(r));
+          replaced[c] = std::move(r.replaced);
         }
       },
       options);
@@ -246,8 +246,7 @@ filter_result<Real> hampel(const clip<Real>& in, const hampel_options& hampel_se
                            const clip_filter_options& options = {}) {
   return detail::despike_runs(
       in, "hampel (k = " + std::to_string(hampel_settings.half_window) + ")",
-      [&](std::span<const Real> x) { return filter::hampel(x, hampel_settings); },
-      [](auto& r) -> auto& { return r.replaced; }, options);
+      [&](std::span<const Real> x) { return filter::hampel(x, hampel_settings); }, options);
 }
 
 /// Spike removal of a whole clip with the local-cubic residual detector (`remove_spikes` on
@@ -257,8 +256,7 @@ filter_result<Real> remove_spikes(const clip<Real>& in, const spike_options& spi
                                   const clip_filter_options& options = {}) {
   return detail::despike_runs(
       in, "remove_spikes (k = " + std::to_string(spike_settings.half_window) + ")",
-      [&](std::span<const Real> x) { return filter::remove_spikes(x, spike_settings); },
-      [](auto& r) -> auto& { return r.spikes; }, options);
+      [&](std::span<const Real> x) { return filter::remove_spikes(x, spike_settings); }, options);
 }
 
 /// Smoothing-spline filtering of a whole clip: every valid run of every channel replaced by

@@ -347,7 +347,7 @@ template <std::floating_point Real>
   return p.kind == detail::extension::none ? 0 : p.length;
 }
 
-/// The shortest signal `filtfilt(filter, x, policy)` accepts: pad length + 1 samples, as in
+/// The shortest signal `filtfilt(x, filter, policy)` accepts: pad length + 1 samples, as in
 /// SciPy (`len(x) > padlen`) and Octave (`rows(x) > 3·(nfilt − 1)`). Callers that filter runs
 /// between data gaps skip the shorter runs.
 template <std::floating_point Real>
@@ -355,9 +355,10 @@ template <std::floating_point Real>
   return detail::resolve(filter, policy).length + 1;
 }
 
-/// Zero-phase filtering of `x` in place: the cascade runs forward over the padded signal, then
-/// backward over the result, and the padding is cut off. The magnitude response is |H|², the
-/// phase 0; the output has the length of the input.
+/// Zero-phase filtering of `x` in place by `filter`: the cascade runs forward over the padded
+/// signal, then backward over the result, and the padding is cut off. The magnitude response
+/// is |H|², the phase 0; the output has the length of the input. Data first, then the filter,
+/// then the padding (docs/design/decisions.md, "One order, one shape").
 ///
 /// Each pass starts from `sosfilt_zi(filter)` scaled by the first sample it sees: SciPy
 /// `sosfiltfilt`, Octave `filtfilt` (Likhterov & Kopeika 2003 steady state), in the spirit of
@@ -370,7 +371,7 @@ template <std::floating_point Real>
 /// naming the length and the pad, or when a section has a pole at z = 1. O(n · sections) time;
 /// allocates one buffer of n + 2·pad samples.
 template <std::floating_point Real>
-void filtfilt_in_place(const sos<Real>& filter, std::span<Real> x, const padding_policy& policy = padding::matlab{}) {
+void filtfilt_in_place(std::span<Real> x, const sos<Real>& filter, const padding_policy& policy = padding::matlab{}) {
   const auto pad = detail::resolve(filter, policy);
   detail::expects_length(x.size(), pad);
   const auto zi = sosfilt_zi(filter);
@@ -383,22 +384,22 @@ void filtfilt_in_place(const sos<Real>& filter, std::span<Real> x, const padding
 
 /// Zero-phase filtering of `x` (see `filtfilt_in_place`); returns a new channel of x's length.
 template <std::floating_point Real>
-[[nodiscard]] std::vector<Real> filtfilt(const sos<Real>& filter, std::span<const Real> x,
+[[nodiscard]] std::vector<Real> filtfilt(std::span<const Real> x, const sos<Real>& filter,
                                          const padding_policy& policy = padding::matlab{}) {
   std::vector<Real> y(x.begin(), x.end());
-  filtfilt_in_place(filter, std::span<Real>(y), policy);
+  filtfilt_in_place(std::span<Real>(y), filter, policy);
   return y;
 }
 
 /// `std::vector` overload of `filtfilt` (template deduction does not convert a vector to a span).
 template <std::floating_point Real>
-[[nodiscard]] std::vector<Real> filtfilt(const sos<Real>& filter, const std::vector<Real>& x,
+[[nodiscard]] std::vector<Real> filtfilt(const std::vector<Real>& x, const sos<Real>& filter,
                                          const padding_policy& policy = padding::matlab{}) {
-  return filtfilt(filter, std::span<const Real>(x), policy);
+  return filtfilt(std::span<const Real>(x), filter, policy);
 }
 
 /// Zero-phase filtering of several channels of equal length: `outputs[c]` receives what
-/// `filtfilt(filter, inputs[c], policy)` gives, bit for bit. Channels are processed in groups
+/// `filtfilt(inputs[c], filter, policy)` gives, bit for bit. Channels are processed in groups
 /// of `lanes` interleaved in one buffer, so the per-sample loop runs across channels and
 /// vectorises (the one-channel loop is bound by the latency of the recursion). Each input is
 /// read once and each output written once; an output may be its own input (in place), but
@@ -408,8 +409,8 @@ template <std::floating_point Real>
 /// as many outputs as inputs, or when they are shorter than `minimum_length(filter, policy)`.
 /// O(channels · n · sections) time; allocates one buffer of lanes · (n + 2·pad) samples.
 template <std::floating_point Real>
-void filtfilt_many(const sos<Real>& filter, std::span<const std::span<const Real>> inputs,
-                   std::span<const std::span<Real>> outputs, const padding_policy& policy = padding::matlab{}) {
+void filtfilt_many(std::span<const std::span<const Real>> inputs, std::span<const std::span<Real>> outputs,
+                   const sos<Real>& filter, const padding_policy& policy = padding::matlab{}) {
   gapless::detail::expects(inputs.size() == outputs.size(), [&] {
     return "filtfilt_many: " + std::to_string(inputs.size()) + " inputs but " + std::to_string(outputs.size()) +
            " outputs; there must be one output per input";
@@ -477,10 +478,10 @@ void filtfilt_many(const sos<Real>& filter, std::span<const std::span<const Real
 
 /// `filtfilt_many` in place: every channel replaced by its zero-phase filtered self.
 template <std::floating_point Real>
-void filtfilt_many(const sos<Real>& filter, std::span<const std::span<Real>> channels,
+void filtfilt_many(std::span<const std::span<Real>> channels, const sos<Real>& filter,
                    const padding_policy& policy = padding::matlab{}) {
   std::vector<std::span<const Real>> inputs(channels.begin(), channels.end());
-  filtfilt_many(filter, std::span<const std::span<const Real>>(inputs), channels, policy);
+  filtfilt_many(std::span<const std::span<const Real>>(inputs), channels, filter, policy);
 }
 
 } // namespace gapless::filter

@@ -287,14 +287,15 @@ inline void expects_matching_state(const sos<Real>& filter, const sos_state<Real
 
 } // namespace detail
 
-/// Filters `x` in place through the cascade, starting from `state` and leaving in it the state
-/// after the last sample, so consecutive blocks filter like one long signal.
+/// Filters `x` in place through the cascade `filter`, starting from `state` and leaving in it
+/// the state after the last sample, so consecutive blocks filter like one long signal. Data
+/// first, then the filter, then the state (docs/design/decisions.md, "One order, one shape").
 ///
 /// SciPy `sosfilt(sos, x, zi=state)` semantics (transposed direct form II per section).
 /// Throws `gapless::invalid_argument` when `state` has another section count than `filter`.
 /// O(n · sections), no allocation.
 template <std::floating_point Real>
-void sosfilt_in_place(const sos<Real>& filter, std::span<Real> x, sos_state<Real>& state) {
+void sosfilt_in_place(std::span<Real> x, const sos<Real>& filter, sos_state<Real>& state) {
   detail::expects_matching_state(filter, state, "sosfilt");
   detail::cascade<false>(filter, state, x.data(), x.data(), x.size());
 }
@@ -302,7 +303,7 @@ void sosfilt_in_place(const sos<Real>& filter, std::span<Real> x, sos_state<Real
 /// One pass of the cascade over `x` from `state` (updated to the final state, SciPy's `zf`).
 /// SciPy `sosfilt(sos, x, zi=state)`. O(n · sections).
 template <std::floating_point Real>
-[[nodiscard]] std::vector<Real> sosfilt(const sos<Real>& filter, std::span<const Real> x, sos_state<Real>& state) {
+[[nodiscard]] std::vector<Real> sosfilt(std::span<const Real> x, const sos<Real>& filter, sos_state<Real>& state) {
   detail::expects_matching_state(filter, state, "sosfilt");
   std::vector<Real> y(x.size());
   detail::cascade<false>(filter, state, x.data(), y.data(), x.size());
@@ -312,20 +313,20 @@ template <std::floating_point Real>
 /// One pass of the cascade over `x` from rest (zero state): SciPy `sosfilt(sos, x)`,
 /// MATLAB `sosfilt(sos, x)`. O(n · sections).
 template <std::floating_point Real>
-[[nodiscard]] std::vector<Real> sosfilt(const sos<Real>& filter, std::span<const Real> x) {
+[[nodiscard]] std::vector<Real> sosfilt(std::span<const Real> x, const sos<Real>& filter) {
   sos_state<Real> state(filter);
-  return sosfilt(filter, x, state);
+  return sosfilt(x, filter, state);
 }
 
 /// `std::vector` overloads of `sosfilt` (template deduction does not convert a vector to a span).
 template <std::floating_point Real>
-[[nodiscard]] std::vector<Real> sosfilt(const sos<Real>& filter, const std::vector<Real>& x) {
-  return sosfilt(filter, std::span<const Real>(x));
+[[nodiscard]] std::vector<Real> sosfilt(const std::vector<Real>& x, const sos<Real>& filter) {
+  return sosfilt(std::span<const Real>(x), filter);
 }
 
 template <std::floating_point Real>
-[[nodiscard]] std::vector<Real> sosfilt(const sos<Real>& filter, const std::vector<Real>& x, sos_state<Real>& state) {
-  return sosfilt(filter, std::span<const Real>(x), state);
+[[nodiscard]] std::vector<Real> sosfilt(const std::vector<Real>& x, const sos<Real>& filter, sos_state<Real>& state) {
+  return sosfilt(std::span<const Real>(x), filter, state);
 }
 
 } // namespace gapless::filter

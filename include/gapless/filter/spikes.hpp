@@ -81,11 +81,12 @@ struct spike_options {
 };
 
 /// What `remove_spikes` returns: the channel with every spike replaced by its cubic
-/// prediction from the neighbours, and the ascending indices of those spikes.
+/// prediction from the neighbours (`filtered`), and the ascending indices of those spikes
+/// (`replaced`, the name `hampel_result` uses too).
 template <std::floating_point Real>
 struct spike_result {
   std::vector<Real> filtered;
-  std::vector<index_type> spikes;
+  std::vector<index_type> replaced;
 };
 
 namespace detail {
@@ -157,7 +158,7 @@ spike_result<Real> remove_spikes(std::span<const Real> x, const spike_options& o
     if (!(std::abs(r) > bound)) continue; // also skips NaN residuals
     if (!(std::abs(r) > magnitude(i - 1) && std::abs(r) > magnitude(i + 1))) continue;
     result.filtered[static_cast<std::size_t>(i)] = x[static_cast<std::size_t>(i)] - r;
-    result.spikes.push_back(i);
+    result.replaced.push_back(i);
   }
   return result;
 }
@@ -165,7 +166,7 @@ spike_result<Real> remove_spikes(std::span<const Real> x, const spike_options& o
 /// The spikes `remove_spikes` would replace, without building the filtered channel.
 template <std::floating_point Real>
 std::vector<index_type> detect_spikes(std::span<const Real> x, const spike_options& options = {}) {
-  return remove_spikes(x, options).spikes;
+  return remove_spikes(x, options).replaced;
 }
 
 /// Convenience overloads for contiguous ranges (`std::vector<double>`, …).

@@ -15,19 +15,20 @@
 #include "gapless/core/error.hpp"
 #include "gapless/geometry/frame.hpp"
 #include "gapless/geometry/rigid.hpp"
-#include "gapless/splice/motion.hpp"
+#include "gapless/markers/hands.hpp"
+#include "gapless/splice/sign.hpp"
 
 namespace gapless::splice {
 
 struct align_options {
-  /// Markers that carry the body, not the hands; empty = `trunk_markers`' rule.
+  /// Markers that carry the body, not the hands; empty = `markers::trunk_markers`' rule.
   std::vector<std::string> trunk = {};
   /// Also turn the next sign about the vertical axis (through its trunk centroid) so that its
   /// trunk faces as the previous one does.
   bool rotate_about_vertical = false;
   /// Rows at each side of the junction whose trunk positions are averaged.
   index_type frames = 10;
-  int vertical_axis = 2; ///< 0, 1, 2 = x, y, z
+  axis vertical_axis = axis::z; ///< up (C3D labs: +z)
 };
 
 namespace detail {
@@ -62,9 +63,10 @@ geometry::rigid_transform<Real> alignment(const sign<Real>& previous, const sign
                                           const align_options& o = {}) {
   using gapless::detail::expects;
   expects(o.frames >= 1, [&] { return "alignment: frames = " + std::to_string(o.frames) + "; expected at least 1"; });
-  expects(o.vertical_axis >= 0 && o.vertical_axis <= 2,
-          [&] { return "alignment: vertical_axis " + std::to_string(o.vertical_axis) + " is not 0, 1 or 2"; });
-  const auto trunk = trunk_markers(previous.take, o.trunk);
+  const int vertical = static_cast<int>(o.vertical_axis);
+  expects(vertical >= 0 && vertical <= 2,
+          [&] { return "alignment: vertical_axis " + std::to_string(vertical) + " is not x, y or z"; });
+  const auto trunk = markers::trunk_markers(previous.take, o.trunk);
   std::vector<index_type> in_next;
   std::vector<std::string> names;
   for (index_type m : trunk) {
@@ -86,7 +88,7 @@ geometry::rigid_transform<Real> alignment(const sign<Real>& previous, const sign
   cb /= double(valid.size());
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   if (o.rotate_about_vertical && valid.size() >= 2) {
-    const int u = (o.vertical_axis + 1) % 3, w = (o.vertical_axis + 2) % 3; // horizontal plane, right-handed
+    const int u = (vertical + 1) % 3, w = (vertical + 2) % 3; // horizontal plane, right-handed
     double dot = 0, cross = 0;
     for (index_type i : valid) {
       const Eigen::Vector3d p = b.col(i) - cb, q = a.col(i) - ca;
@@ -94,7 +96,7 @@ geometry::rigid_transform<Real> alignment(const sign<Real>& previous, const sign
       cross += p(u) * q(w) - p(w) * q(u);
     }
     Eigen::Vector3d up = Eigen::Vector3d::Zero();
-    up(o.vertical_axis) = 1;
+    up(vertical) = 1;
     rotation = Eigen::AngleAxisd(std::atan2(cross, dot), up).toRotationMatrix();
   }
   geometry::rigid_transform<Real> t;

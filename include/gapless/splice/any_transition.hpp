@@ -13,7 +13,7 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/splice/duration.hpp"
-#include "gapless/splice/motion.hpp"
+#include "gapless/splice/sign.hpp"
 #include "gapless/splice/transition.hpp"
 
 namespace gapless::splice {

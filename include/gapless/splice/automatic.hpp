@@ -3,7 +3,7 @@
 /// \file
 /// Data-driven transitions: motion matching (borrow the most similar stretch of natural
 /// movement) and `automatic`, which validates every candidate policy on the signs' own
-/// movement and blends the best.
+/// movement and blends the best (core/validated_blend.hpp).
 
 #include <Eigen/Core>
 
@@ -12,14 +12,16 @@
 #include <concepts>
 #include <limits>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/validated_blend.hpp"
 #include "gapless/interp/akima.hpp"
 #include "gapless/interp/cubic_spline.hpp"
 #include "gapless/interp/quintic_spline.hpp"
-#include "gapless/splice/motion.hpp"
+#include "gapless/splice/sign.hpp"
 #include "gapless/splice/transition.hpp"
 
 namespace gapless::splice {
@@ -87,31 +89,59 @@ struct motion_matched {
   }
 };
 
+namespace detail {
+
+/// The default candidates of `automatic`, as types.
+using default_transition_candidates =
+    std::tuple<interpolated<interp::cubic_spline<double>>, interpolated<interp::akima<double>>,
+               interpolated<interp::quintic_spline<double>>, minimum_jerk, minimum_jerk, motion_matched>;
+
+/// The candidates' settings when none are given: each policy's defaults, except in the default
+/// list, where the quintic spline sees 48 sign rows and minimum jerk comes twice, with raw (3
+/// rows) and smoothed (9 rows) end derivatives (docs/design/transitions.md has the measurements).
+template <class Tuple>
+Tuple initial_candidates() {
+  if constexpr (std::is_same_v<Tuple, default_transition_candidates>)
+    return {{}, {}, {.context_frames = 48}, {.derivative_frames = 3}, {.derivative_frames = 9}, {}};
+  else
+    return Tuple{};
+}
+
+} // namespace detail
+
 /// The transition validated on the signs themselves, as `fill::automatic` is for gaps:
 /// windows of the transition's length are cut out of the natural movement next to the
 /// junction (`validation_windows` in all, alternately at the end of a and the start of b),
-/// every candidate rebuilds them, and the best `combine` candidates by mean squared error
-/// are blended with weights 1/MSE (where one leaves a sample NaN, the others make it).
-/// Candidates: not-a-knot spline, Akima and quintic spline over the signs, minimum jerk with
-/// raw and with smoothed end derivatives, and motion matching. When no window fits (signs shorter than the transition), the spline
-/// alone. Costs about (validation_windows + 1) × the candidates' cost.
-struct automatic {
+/// every candidate policy (`Candidates`, each a `transition_policy`) rebuilds them, and the
+/// best `combine` candidates by mean squared error are blended with weights
+/// 1 / (MSE + 1e-12 mm²) (where one leaves a sample NaN, the others make it); the ranking,
+/// choice and mean are core/validated_blend.hpp's, shared with `fill::automatic`. When no
+/// window fits (signs shorter than the transition), the first candidate alone. Costs about
+/// validation_windows × the candidates' cost, plus the `combine` chosen ones once more.
+///
+/// `automatic` is the default list: not-a-knot spline, Akima and quintic spline over the
+/// signs, minimum jerk with raw and with smoothed end derivatives, and motion matching. Add
+/// a policy of your own with `automatic{}.with(mine{})`, or list your own candidates:
+/// `automatic_of<A, B>{.candidates = {a, b}}`.
+template <class... Candidates>
+struct automatic_of {
   static constexpr const char* name = "auto";
   int validation_windows = 4;
   int combine = 3;
+  std::tuple<Candidates...> candidates = detail::initial_candidates<std::tuple<Candidates...>>();
 
-  static auto candidates() {
-    return std::make_tuple(interpolated<interp::cubic_spline<double>>{}, interpolated<interp::akima<double>>{},
-                           interpolated<interp::quintic_spline<double>>{.context_frames = 48},
-                           minimum_jerk{.derivative_frames = 3}, minimum_jerk{.derivative_frames = 9},
-                           motion_matched{});
+  /// The same policy with `more` candidates after these.
+  template <class... More>
+  automatic_of<Candidates..., More...> with(More... more) const {
+    return {validation_windows, combine, std::tuple_cat(candidates, std::make_tuple(std::move(more)...))};
   }
 
   template <std::floating_point Real>
   typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {
     using matrix = typename clip<Real>::matrix;
-    const auto all = candidates();
-    constexpr std::size_t count = std::tuple_size_v<decltype(all)>;
+    constexpr std::size_t count = sizeof...(Candidates);
+    static_assert(count > 0, "automatic_of: give at least one candidate");
+    static_assert((transition_policy<Candidates, Real> && ...), "automatic_of: every candidate must be a transition_policy");
     const index_type markers = a.take.markers();
     // squared[i](m): summed per-window mean squared error of candidate i on marker m; seen(m):
     // the windows in which marker m had truth.
@@ -130,29 +160,27 @@ struct automatic {
       const sign<Real> before{s.take.sub_clip(lo, begin), 0, begin - lo};
       const sign<Real> after{s.take.sub_clip(end, hi), 0, hi - end};
       const auto truth = s.take.data().middleRows(begin, frames);
-      std::size_t i = 0;
-      std::apply([&](const auto&... p) { (score(p.transition(before, after, frames), truth, squared[i++]), ...); }, all);
+      for_each_candidate(candidates, [&](std::size_t i, const auto& p) { score(p.transition(before, after, frames), truth, squared[i]); });
       for (index_type m = 0; m < markers; ++m)
         if (truth.middleCols(3 * m, 3).array().isFinite().rowwise().all().any()) seen(m) += 1;
     }
-    std::vector<matrix> made;
-    std::apply([&](const auto&... p) { (made.push_back(p.transition(a, b, frames)), ...); }, all);
-    if (seen.maxCoeff() == 0) return made[0];
     // Candidates ranked by their error pooled over markers and windows. (Ranking each marker
     // by its own errors measured no better: docs/design/transitions.md.)
-    std::vector<std::pair<double, std::size_t>> ranked;
-    for (std::size_t i = 0; i < count; ++i) ranked.emplace_back(squared[i].sum() / seen.sum(), i);
-    std::sort(ranked.begin(), ranked.end());
+    std::vector<double> mse;
+    if (seen.maxCoeff() > 0)
+      for (std::size_t i = 0; i < count; ++i) mse.push_back(squared[i].sum() / seen.sum());
+    std::vector<matrix> made(count);
+    const auto make = [&](std::size_t k) {
+      for_each_candidate(candidates, [&](std::size_t i, const auto& p) {
+        if (i == k) made[i] = p.transition(a, b, frames);
+      });
+      return true;
+    };
+    const auto chosen = choose_blend(count, mse, static_cast<std::size_t>(combine), 1e-12, make);
+    if (chosen.size() == 1) return made[chosen.front().candidate];
     matrix out = matrix::Constant(frames, 3 * markers, std::numeric_limits<Real>::quiet_NaN());
-    for (index_type e = 0; e < out.size(); ++e) {
-      double sum = 0, weight = 0;
-      for (int k = 0; k < combine && k < int(count); ++k) {
-        const double v = double(made[ranked[std::size_t(k)].second].data()[e]);
-        const double w = 1.0 / std::max(ranked[std::size_t(k)].first, 1e-12);
-        if (std::isfinite(v) && std::isfinite(w)) sum += w * v, weight += w;
-      }
-      if (weight > 0) out.data()[e] = Real(sum / weight);
-    }
+    for (index_type e = 0; e < out.size(); ++e)
+      out.data()[e] = Real(blended_value(chosen, [&](std::size_t i) { return made[chosen[i].candidate].data()[e]; }));
     return out;
   }
 
@@ -180,5 +208,9 @@ private:
     }
   }
 };
+
+/// The automatic transition with its default candidates (see `automatic_of`).
+using automatic = automatic_of<interpolated<interp::cubic_spline<double>>, interpolated<interp::akima<double>>,
+                               interpolated<interp::quintic_spline<double>>, minimum_jerk, minimum_jerk, motion_matched>;
 
 } // namespace gapless::splice

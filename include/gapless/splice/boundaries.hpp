@@ -16,7 +16,9 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/error.hpp"
+#include "gapless/markers/hands.hpp"
 #include "gapless/splice/motion.hpp"
+#include "gapless/splice/sign.hpp"
 
 namespace gapless::splice {
 
@@ -40,7 +42,7 @@ struct box {
 
 struct boundary_options {
   boundary_rule rule = boundary_rule::hand_speed;
-  /// Hand markers by name; empty = `hand_markers`' rule (names with HAND, else WR).
+  /// Hand markers by name; empty = `markers::hand_markers`' rule (names with HAND, else WR).
   std::vector<std::string> hands = {};
   /// Hysteresis on the smoothed hand speed, as fractions of its peak in the take: the hands
   /// certainly move above `start_fraction`, are still again below `stop_fraction`.
@@ -59,7 +61,7 @@ struct boundary_options {
   /// The signing-space box of rule signing_space; without it, the box is "above
   /// rest + space_fraction × lift".
   std::optional<box> space = {};
-  int vertical_axis = 2; ///< 0, 1, 2 = x, y, z (C3D labs: +z up)
+  axis vertical_axis = axis::z; ///< up (C3D labs: +z)
   /// Manual rows [first, second) of the sign: overrides every rule.
   std::optional<std::pair<index_type, index_type>> manual = {};
 };
@@ -70,7 +72,7 @@ struct sign_boundaries {
   index_type movement_begin = 0, movement_end = 0; ///< the hands leave rest / are still again
   double rest_height_mm = 0, peak_lift_mm = 0, peak_speed_mm_s = 0;
   std::vector<std::string> hands;
-  hands_rule hands_chosen = hands_rule::given; ///< how `hands` were chosen (`guess_hands`)
+  markers::hands_rule hands_chosen = markers::hands_rule::given; ///< how `hands` were chosen (`markers::guess_hands`)
   std::vector<std::string> notes; ///< one line per decision, with frame numbers
 };
 
@@ -94,7 +96,7 @@ inline index_type walk_to_minimum(const std::vector<double>& s, index_type from,
 /// to the take itself, so a slow and a fast signer are cut alike. A take without movement
 /// above the thresholds comes back whole, with a note saying so. O(frames × hands).
 /// Throws on a manual range outside the take, hand names the take lacks, a guess of hands
-/// that `guess_hands` refuses (a take of only gaps among them), or (without a manual range)
+/// that `markers::guess_hands` refuses (a take of only gaps among them), or (without a manual range)
 /// hands that have no two consecutive valid frames to measure a speed from.
 template <std::floating_point Real>
 sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_options& o = {}) {
@@ -102,9 +104,10 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
   sign_boundaries out;
   const index_type n = take.frames();
   expects(n >= 2, [&] { return "find_sign_boundaries: the take has " + std::to_string(n) + " frames; need at least 2"; });
-  expects(o.vertical_axis >= 0 && o.vertical_axis <= 2,
-          [&] { return "find_sign_boundaries: vertical_axis " + std::to_string(o.vertical_axis) + " is not 0, 1 or 2"; });
-  const auto choice = guess_hands(take, o.hands, o.vertical_axis);
+  const int vertical = static_cast<int>(o.vertical_axis);
+  expects(vertical >= 0 && vertical <= 2,
+          [&] { return "find_sign_boundaries: vertical_axis " + std::to_string(vertical) + " is not x, y or z"; });
+  const auto choice = markers::guess_hands(take, o.hands, o.vertical_axis);
   expects(choice.refused.empty(), [&] {
     return "find_sign_boundaries: " + choice.refused + "; name the hand markers (the hands option)";
   });

@@ -14,9 +14,11 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/error.hpp"
+#include "gapless/markers/hands.hpp"
 #include "gapless/splice/align.hpp"
 #include "gapless/splice/duration.hpp"
 #include "gapless/splice/motion.hpp"
+#include "gapless/splice/sign.hpp"
 #include "gapless/splice/transition.hpp"
 
 namespace gapless::splice {
@@ -25,7 +27,7 @@ struct concatenate_options {
   /// Carry each sign onto the one before it (`aligned`) before making the transition.
   bool align = true;
   align_options alignment{};
-  /// Hands whose travel the duration model sees; empty = `hand_markers`' rule.
+  /// Hands whose travel the duration model sees; empty = `markers::hand_markers`' rule.
   std::vector<std::string> hands = {};
   /// A hand within this height (mm) of its lowest point in its take at a's end or b's start
   /// is resting there: it is leaving or joining the sentence (a sign of both hands next to one
@@ -76,7 +78,7 @@ namespace detail {
 template <std::floating_point Real>
 bool rests_at(const sign<Real>& s, index_type row, index_type m, const concatenate_options& o) {
   if (!(o.resting_lift_mm > 0) || s.take.is_gap(row, m)) return false;
-  const auto heights = s.take.channel(m, static_cast<axis>(o.alignment.vertical_axis));
+  const auto heights = s.take.channel(m, o.alignment.vertical_axis);
   Real lowest = std::numeric_limits<Real>::infinity();
   for (index_type r = 0; r < heights.size(); ++r)
     if (!std::isnan(heights(r))) lowest = std::min(lowest, heights(r));
@@ -156,7 +158,7 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     sign<Real> same{s.take.marker_names() == names ? s.take : s.take.select_markers(names), s.begin, s.end};
     ready.push_back(i > 0 && o.align ? aligned(ready.back(), same, o.alignment) : std::move(same));
   }
-  const auto hands = hand_markers(ready[0].take, o.hands, o.alignment.vertical_axis);
+  const auto hands = markers::hand_markers(ready[0].take, o.hands, o.alignment.vertical_axis);
   const double rate = ready[0].take.rate();
   expects(std::isfinite(o.max_transition_seconds) && o.max_transition_seconds > 0, [&] {
     return "concatenate: max_transition_seconds = " + std::to_string(o.max_transition_seconds) +

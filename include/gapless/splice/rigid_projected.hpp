@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
-#include "gapless/splice/motion.hpp"
+#include "gapless/splice/sign.hpp"
 
 namespace gapless::splice {
 

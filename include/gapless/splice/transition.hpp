@@ -24,6 +24,7 @@
 #include "gapless/interp/cubic_spline.hpp"
 #include "gapless/interp/quintic_hermite.hpp"
 #include "gapless/splice/motion.hpp"
+#include "gapless/splice/sign.hpp"
 
 namespace gapless::splice {
 
@@ -122,10 +123,10 @@ inline double jerk_cost(double h, const interp::endpoint_state<double>& s0, cons
 
 /// The arch via point of one marker: the chord's midpoint, lifted perpendicular to the chord
 /// along the vertical by `ratio` × the chord's length.
-inline Eigen::Vector3d arch_point(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double ratio, int vertical_axis) {
+inline Eigen::Vector3d arch_point(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double ratio, axis vertical_axis) {
   const Eigen::Vector3d chord = p1 - p0;
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
-  up(vertical_axis) = 1;
+  up(static_cast<int>(vertical_axis)) = 1;
   const double length = chord.norm();
   if (length > 0) up -= chord * (up.dot(chord) / (length * length));
   const double n = up.norm();
@@ -195,7 +196,7 @@ struct arched {
   static constexpr const char* name = "arched spline";
   index_type context_frames = 0;
   double arch_ratio = 0.1;
-  int vertical_axis = 2;
+  axis vertical_axis = axis::z;
   typename F::options options{};
 
   template <std::floating_point Real>
@@ -217,7 +218,7 @@ struct minimum_jerk {
   static constexpr const char* name = "minimum jerk";
   index_type derivative_frames = 9;
   std::optional<double> via_arch_ratio = std::nullopt;
-  int vertical_axis = 2;
+  axis vertical_axis = axis::z;
 
   template <std::floating_point Real>
   typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {

@@ -15,19 +15,12 @@
 
 #include "gapless/core/clip.hpp"
 #include "gapless/core/gaps.hpp"
-#include "gapless/fill/channelwise.hpp"
+#include "gapless/fill/common.hpp"
 #include "gapless/fill/report.hpp"
 
 namespace gapless::fill::detail {
 
-/// Rows a prediction for gap `g` covers: the gap and the valid row on each side that exists,
-/// [lo, hi] inclusive.
-struct span_rows {
-  index_type lo = 0, hi = 0;
-  index_type size() const noexcept { return hi - lo + 1; }
-};
-
-inline span_rows prediction_rows(const gap& g, index_type frames) {
+inline gap_rows prediction_rows(const gap& g, index_type frames) {
   return {std::max<index_type>(g.begin - 1, 0), std::min<index_type>(g.end, frames - 1)};
 }
 
@@ -43,7 +36,7 @@ bool valid_over(const clip<Real>& c, index_type m, index_type lo, index_type hi)
 /// rows of gap g (the rows just outside it): their mismatch is removed, blended linearly
 /// across the gap for an interior gap, constant for an edge gap. Returns the gap's rows.
 template <class Real>
-std::vector<typename clip<Real>::point> blended(const clip<Real>& raw, index_type m, const gap& g, const span_rows& rows,
+std::vector<typename clip<Real>::point> blended(const clip<Real>& raw, index_type m, const gap& g, const gap_rows& rows,
                                                 const std::vector<typename clip<Real>::point>& predicted) {
   using point = typename clip<Real>::point;
   const bool before = g.begin > 0, after = g.end < raw.frames();
@@ -67,7 +60,7 @@ std::vector<typename clip<Real>::point> blended(const clip<Real>& raw, index_typ
 /// returns true; writes nothing and returns false when a value it would write is not finite
 /// (a prediction that overflowed, or donors holding infinities): such a gap is not filled.
 template <class Real>
-bool write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const gap& g, const span_rows& rows,
+bool write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const gap& g, const gap_rows& rows,
                    const std::vector<typename clip<Real>::point>& predicted) {
   const auto values = blended(raw, m, g, rows, predicted);
   for (index_type r = g.begin; r < g.end; ++r)
@@ -77,15 +70,6 @@ bool write_blended(const clip<Real>& raw, clip<Real>& out, index_type m, const g
     for (int a = 0; a < 3; ++a) put_if_missing(out.data()(r, 3 * m + a), values[static_cast<std::size_t>(r - g.begin)][a]);
   return true;
 }
-
-/// A method's rebuild of one gap: positions over the gap's `span_rows`, and what it used.
-/// A prediction with no positions declines the gap, its note saying why.
-template <class Real>
-struct prediction {
-  std::vector<typename clip<Real>::point> positions;
-  std::string note;
-  std::optional<double> expected_error_mm{};
-};
 
 /// Fills every gap of every marker of `raw` that `predict` can rebuild.
 ///
@@ -114,7 +98,7 @@ fill_result<Real> fill_across_markers(const clip<Real>& raw, std::string method_
         const auto rows = prediction_rows(gaps[k], raw.frames());
         const std::optional<prediction<Real>> predicted = predict(m, gaps[k], rows);
         if (predicted && static_cast<index_type>(predicted->positions.size()) == rows.size() &&
-            write_blended(raw, result.filled, m, gaps[k], rows, predicted->positions)) {
+            write_blended(raw, result.clip, m, gaps[k], rows, predicted->positions)) {
           record.note = predicted->note;
           record.expected_error_mm = predicted->expected_error_mm;
         } else {
@@ -126,51 +110,6 @@ fill_result<Real> fill_across_markers(const clip<Real>& raw, std::string method_
     }
   }
   return result;
-}
-
-/// The channel-wise rebuild of one gap, as a predictor like the multi-marker methods': `F`
-/// built over the valid rows around the gap (the same knots `fill_gaps(clip, channelwise<F>)`
-/// uses for it) and evaluated over the gap; the boundary rows are the data. Edge gaps follow
-/// `o.edges` (`hold` repeats the nearest valid position). The automatic fill scores
-/// interpolants with it next to the methods across markers.
-template <class F, class Real>
-auto channelwise_predictor(const clip<Real>& raw, const channelwise<F>& method, const fill_options& o) {
-  return [&raw, method, o](index_type m, const gap& g, const span_rows& rows) -> std::optional<prediction<Real>> {
-    const auto gaps = find_gaps(raw, m);
-    std::vector<gap_outcome> plan(gaps.size(), gap_outcome::too_long);
-    std::size_t target = gaps.size();
-    for (std::size_t k = 0; k < gaps.size(); ++k)
-      if (gaps[k] == g) target = k, plan[k] = gap_outcome::filled;
-    index_type valid = raw.frames();
-    for (const gap& h : gaps) valid -= h.size();
-    if (target == gaps.size() || valid < std::max<index_type>(o.min_valid_samples, static_cast<index_type>(F::minimum_points)))
-      return std::nullopt;
-    prediction<Real> p;
-    p.positions.resize(static_cast<std::size_t>(rows.size()));
-    for (index_type r = rows.lo; r <= rows.hi; ++r)
-      if (!raw.is_gap(r, m)) p.positions[static_cast<std::size_t>(r - rows.lo)] = raw.position(r, m);
-    if (g.kind != gap_kind::interior && o.edges == edge_policy::hold) {
-      const auto held = raw.position(g.kind == gap_kind::leading ? g.end : g.begin - 1, m);
-      for (index_type r = g.begin; r < g.end; ++r) p.positions[static_cast<std::size_t>(r - rows.lo)] = held;
-      return p;
-    }
-    if (g.kind != gap_kind::interior && o.edges == edge_policy::leave) return std::nullopt;
-    bool done = false;
-    std::vector<Real> values;
-    for_each_interpolation<F, Real>(gaps, plan, o, raw.frames(), [&](const std::vector<Real>& knots, const std::vector<Real>& at) {
-      for (int a = 0; a < 3; ++a) {
-        evaluate_channel<F>(raw.channel_span(m, static_cast<axis>(a)), knots, at, method.options, values,
-                            o.extrapolation_damping_frames);
-        for (std::size_t i = 0; i < at.size(); ++i) {
-          const auto r = static_cast<index_type>(at[i]);
-          if (r >= rows.lo && r <= rows.hi) p.positions[static_cast<std::size_t>(r - rows.lo)][a] = values[i];
-        }
-      }
-      done = true;
-    });
-    if (!done) return std::nullopt;
-    return p;
-  };
 }
 
 /// The markers named in `names`, as indices of `c`; throws naming the first unknown one.

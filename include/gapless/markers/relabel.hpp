@@ -18,9 +18,10 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/result.hpp"
 #include "gapless/core/error.hpp"
 
-namespace gapless::fill {
+namespace gapless::markers {
 
 /// Thresholds of `repair_labels`. The defaults are conservative: a recording without label
 /// errors comes back unchanged (tested on the real recordings).
@@ -52,11 +53,15 @@ struct label_change {
   index_type begin = 0, end = 0;
 };
 
-template <class Real>
-struct relabel_result {
-  clip<Real> relabelled;
+/// What `repair_labels` did: every swap and jump it repaired, in frame order.
+struct relabel_report {
   std::vector<label_change> changes;
 };
+
+/// The repaired clip (`.clip`) and its report (`.report`): the shape every clip stage returns
+/// (core/result.hpp).
+template <std::floating_point Real>
+using relabel_result = gapless::result<Real, relabel_report>;
 
 namespace detail {
 
@@ -91,7 +96,7 @@ relabel_result<Real> repair_labels(const clip<Real>& raw, const relabel_options&
     return "repair_labels: expected 0 < swap_ratio < 1, min_jump_mm > 0 and noise_factor > 0";
   });
   relabel_result<Real> result{raw, {}};
-  clip<Real>& c = result.relabelled;
+  clip<Real>& c = result.clip;
   const index_type n = c.frames(), markers = c.markers();
   using point = typename clip<Real>::point;
 
@@ -153,7 +158,7 @@ relabel_result<Real> repair_labels(const clip<Real>& raw, const relabel_options&
         c.set_position(r, p.a, pb);
         c.set_position(r, p.b, pa);
       }
-      result.changes.push_back({label_change::kind::swap, c.marker_name(p.a), c.marker_name(p.b), p.a, p.b, begin, end});
+      result.report.changes.push_back({label_change::kind::swap, c.marker_name(p.a), c.marker_name(p.b), p.a, p.b, begin, end});
     }
   }
 
@@ -174,14 +179,14 @@ relabel_result<Real> repair_labels(const clip<Real>& raw, const relabel_options&
              double((c.position(end, jumper) - c.position(end, host)).norm()) <= close)
         ++end;
       for (index_type q = r; q < end; ++q) c.set_gap(q, jumper);
-      result.changes.push_back({label_change::kind::jump, c.marker_name(jumper), c.marker_name(host), jumper, host, r, end});
+      result.report.changes.push_back({label_change::kind::jump, c.marker_name(jumper), c.marker_name(host), jumper, host, r, end});
       r = end;
     }
   }
-  std::sort(result.changes.begin(), result.changes.end(), [](const label_change& x, const label_change& y) {
+  std::sort(result.report.changes.begin(), result.report.changes.end(), [](const label_change& x, const label_change& y) {
     return x.begin != y.begin ? x.begin < y.begin : x.marker_index < y.marker_index;
   });
   return result;
 }
 
-} // namespace gapless::fill
+} // namespace gapless::markers
