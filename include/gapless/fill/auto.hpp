@@ -115,23 +115,20 @@ inline constexpr bool own_channel_only = false;
 template <class F>
 inline constexpr bool own_channel_only<channelwise<F>> = true;
 
-/// Adds to `out` windows of `validation_windows` until it holds `count`, with every marker of
-/// `*present` valid too (when given).
+/// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
+/// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first.
 template <class Real>
-void add_trial_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi, index_type count,
-                       const std::vector<index_type>* present, std::vector<gap>& out) {
+std::vector<gap> validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi,
+                                    index_type count) {
   const index_type length = avoid.size(), apart = 2;
+  std::vector<gap> out;
   const auto clear_of = [&](index_type b, const gap& w) { return b + length + apart <= w.begin || w.end + apart <= b; };
   const auto usable = [&](index_type b) {
     if (b - 1 < lo || b + length >= hi || !clear_of(b, avoid)) return false;
     for (const gap& w : out)
       if (!clear_of(b, w)) return false;
-    for (index_type r = b - 1; r <= b + length; ++r) {
+    for (index_type r = b - 1; r <= b + length; ++r)
       if (c.is_gap(r, m)) return false;
-      if (present)
-        for (const index_type j : *present)
-          if (c.is_gap(r, j)) return false;
-    }
     return true;
   };
   const index_type step = std::max<index_type>(1, length / 2);
@@ -141,28 +138,16 @@ void add_trial_windows(const clip<Real>& c, index_type m, const gap& avoid, inde
     if (usable(left)) out.push_back({left, left + length, gap_kind::interior});
     if (static_cast<index_type>(out.size()) < count && usable(right)) out.push_back({right, right + length, gap_kind::interior});
   }
+  return out;
 }
 
-/// Trial gaps: the first `fair` of `windows` are where the markers valid over the real gap
-/// are valid too; the others only where the marker is.
-struct trial_gaps {
-  std::vector<gap> windows;
-  std::size_t fair = 0;
-};
-
-/// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
-/// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first:
-/// first those where the markers `present` (valid over the real gap) are valid too — there
-/// every candidate has the donors it has for the real gap — then, up to `count`, those where
-/// only m is.
+/// Whether every marker of `present` is valid over window w and its boundary rows: a *fair*
+/// trial, where a candidate has the donors it has for the real gap.
 template <class Real>
-trial_gaps validation_windows(const clip<Real>& c, index_type m, const gap& avoid, index_type lo, index_type hi,
-                              index_type count, const std::vector<index_type>& present) {
-  trial_gaps out;
-  add_trial_windows(c, m, avoid, lo, hi, count, &present, out.windows);
-  out.fair = out.windows.size();
-  add_trial_windows(c, m, avoid, lo, hi, count, nullptr, out.windows);
-  return out;
+bool fair_trial(const clip<Real>& c, const gap& w, const std::vector<index_type>& present) {
+  for (const index_type j : present)
+    if (!valid_over(c, j, std::max<index_type>(w.begin - 1, 0), std::min<index_type>(w.end, c.frames() - 1))) return false;
+  return true;
 }
 
 template <class Real, class... Candidates>
@@ -212,8 +197,9 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
         std::vector<index_type> co_missing, present; // missing anywhere over the real gap and its boundary rows, or not
         for (index_type j = 1; j < local.markers(); ++j)
           (detail::valid_over(local, j, real_rows.lo, real_rows.hi) ? present : co_missing).push_back(j);
-        const auto trials_cut = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps, present);
-        const std::vector<gap>& windows = trials_cut.windows;
+        const auto windows = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps);
+        std::vector<bool> fair;
+        for (const gap& w : windows) fair.push_back(detail::fair_trial(local, w, present));
         fill_options o = options;
         o.markers = {local.marker_name(0)}; // the one marker the candidates fill
         // Every candidate rebuilds each trial gap and is scored there: the ones that read only
@@ -231,7 +217,7 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
           const auto span = detail::prediction_rows(w, local.frames());
           const auto p = predict(0, w, span);
           if (!p || static_cast<index_type>(p->positions.size()) != span.size()) {
-            if (t < trials_cut.fair) score[k] = std::numeric_limits<double>::infinity();
+            if (fair[t]) score[k] = std::numeric_limits<double>::infinity();
             return;
           }
           const auto values = detail::blended(local, 0, w, span, p->positions);
