@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/detail/numbers.hpp"
 
 namespace gapless::filter {
 
@@ -38,13 +39,9 @@ void append_second_differences(std::span<const Real> x, std::vector<double>& out
 /// (1.4826 · MAD(d))² / 6; none for no differences.
 inline std::optional<double> variance_from_second_differences(std::vector<double> d) {
   if (d.empty()) return std::nullopt;
-  const auto median = [](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  const double m = median(d);
+  const double m = gapless::detail::median(d);
   for (auto& v : d) v = std::abs(v - m);
-  const double sigma6 = 1.4826 * median(d);
+  const double sigma6 = 1.4826 * gapless::detail::median(std::move(d));
   return sigma6 * sigma6 / 6.0;
 }
 
