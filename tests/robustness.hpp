@@ -586,10 +586,9 @@ void splice_batteries(const char* type) {
   for (int k = 0; k < cases_per_entry_point; ++k) {
     const auto h = hostile_clip<Real>(std::uint64_t(k));
     survives("find_sign_boundaries + trim" + t, h.description, refused, [&] {
-      for (const auto rule : {splice::boundary_rule::hand_speed, splice::boundary_rule::signing_space}) {
-        splice::boundary_options bo;
-        bo.rule = rule;
-        const auto b = splice::find_sign_boundaries(h.c, bo);
+      for (const bool space : {false, true}) {
+        const auto b = space ? splice::find_sign_boundaries(h.c, splice::signing_space{})
+                             : splice::find_sign_boundaries(h.c, splice::speed_minima{});
         INFO("find_sign_boundaries" << t << " on " << h.description);
         CHECK(0 <= b.begin);
         CHECK(b.begin < b.end);

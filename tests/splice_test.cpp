@@ -105,19 +105,18 @@ TEST_CASE_TEMPLATE("find_sign_boundaries: the stroke of a synthetic take, with a
 
 TEST_CASE("find_sign_boundaries: signing-space box, manual ranges, still takes, errors") {
   const auto take = synthetic_take<double>();
-  splice::boundary_options o;
-  o.rule = splice::boundary_rule::signing_space;
-  o.space = splice::box{{-1000, -1000, 1150}, {1000, 1000, 2000}};
-  const auto boxed = splice::find_sign_boundaries(take, o);
+  const splice::signing_space box{.space = splice::box{{-1000, -1000, 1150}, {1000, 1000, 2000}}};
+  const auto boxed = splice::find_sign_boundaries(take, box);
   // The hands pass z = 1150 during the lift (s ≈ 0.79 of the 40 frames) and the drop.
   CHECK(boxed.begin > 70);
   CHECK(boxed.begin < 90);
   CHECK(boxed.end > 150);
   CHECK(boxed.end < 170);
-  o.space.reset(); // the box is then "lifted 0.3 of the peak lift"
-  const auto derived = splice::find_sign_boundaries(take, o);
+  CHECK(boxed.rule == "signing space");
+  const auto derived = splice::find_sign_boundaries(take, splice::signing_space{}); // "lifted 0.3 of the peak lift"
   CHECK(derived.begin < boxed.begin);
   CHECK(derived.end > boxed.end);
+  CHECK(splice::find_sign_boundaries(take).rule == "speed minima");
 
   splice::boundary_options manual;
   manual.manual = std::pair<index_type, index_type>{10, 20};
@@ -125,6 +124,7 @@ TEST_CASE("find_sign_boundaries: signing-space box, manual ranges, still takes, 
   CHECK(m.begin == 10);
   CHECK(m.end == 20);
   CHECK(m.notes.at(0).find("manual") != std::string::npos);
+  CHECK(m.rule == "manual");
   manual.manual = std::pair<index_type, index_type>{10, 10000};
   CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(take, manual), doctest::Contains("10000"), invalid_argument);
 
@@ -475,6 +475,38 @@ TEST_CASE("hand and trunk markers: by name, then by how much they move") {
   CHECK(markers::hand_markers(wrists) == std::vector<index_type>{5, 6});
 }
 
+namespace {
+/// A user's boundary rule: the middle half of the movement (or, with `broken`, no rows).
+struct middle_half {
+  static constexpr const char* name = "middle half";
+  bool broken = false;
+  template <std::floating_point Real>
+  splice::boundary_cut cut(const splice::boundary_context<Real>& c) const {
+    const index_type quarter = (c.offset + 1 - c.onset) / 4;
+    if (broken) return {c.onset, c.onset, {}};
+    return {c.onset + quarter, c.offset + 1 - quarter, {"the middle half of the movement"}};
+  }
+};
+static_assert(splice::boundary_rule<middle_half, float> && splice::boundary_rule<splice::speed_minima, double> &&
+              splice::boundary_rule<splice::signing_space, double> &&
+              !splice::boundary_rule<splice::boundary_options, double>);
+} // namespace
+
+TEST_CASE_TEMPLATE("find_sign_boundaries: a user's own rule decides inside the movement the library finds", Real, float,
+                   double) {
+  const auto take = synthetic_take<Real>();
+  const auto b = splice::find_sign_boundaries(take, middle_half{});
+  const index_type movement = b.movement_end - b.movement_begin, quarter = movement / 4;
+  CHECK(movement > 100);
+  CHECK(b.begin == b.movement_begin + quarter);
+  CHECK(b.end == b.movement_end - quarter);
+  CHECK(b.rule == "middle half");
+  CHECK(b.notes.back() == "the middle half of the movement");
+  CHECK(b.notes.front().find("movement: ") == 0); // the library's own step comes first
+  CHECK_THROWS_WITH_AS(splice::find_sign_boundaries(take, middle_half{.broken = true}),
+                       doctest::Contains("rule \"middle half\" cut rows"), invalid_argument);
+}
+
 TEST_CASE("find_sign_boundaries: hands that move without rising are all sign") {
   // The hands slide 300 mm sideways and back at one height (a wheelchair push, a table
   // wipe): no lift to cut at, so the sign is the whole movement.
@@ -744,10 +776,12 @@ TEST_CASE("splice options take designated initializers for any subset of their f
   // naming only some of them; this file is compiled with those flags.
   const splice::concatenate_options co{.align = false};
   const splice::align_options ao{.rotate_about_vertical = true};
-  const splice::boundary_options bo{.rule = splice::boundary_rule::signing_space};
+  const splice::boundary_options bo{.min_lift_mm = 20};
+  const splice::signing_space rule{.space_fraction = 0.5};
   CHECK_FALSE(co.align);
   CHECK(co.hands.empty());
   CHECK(ao.trunk.empty());
   CHECK(bo.hands.empty());
   CHECK_FALSE(bo.manual.has_value());
+  CHECK_FALSE(rule.space.has_value());
 }

@@ -21,9 +21,7 @@ namespace gapless::cli {
 
 splice::boundary_options boundary_settings::options(const clip<double>& take) const {
   splice::boundary_options o;
-  o.rule = rule == "space" ? splice::boundary_rule::signing_space : splice::boundary_rule::hand_speed;
   o.hands = resolve_markers(take, split_names(hands), "--hands", "the take");
-  o.space_fraction = space_fraction;
   o.vertical_axis = axis_named(vertical);
   if (!range.empty()) o.manual = rows_of_range(range, take);
   return o;
@@ -110,8 +108,10 @@ markers::hand_choice guess_hands(const clip<double>& take, const std::vector<std
   return markers::guess_hands(take, names, vertical_axis);
 }
 
-splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const splice::boundary_options& o) {
-  return splice::find_sign_boundaries(take, o);
+splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const boundary_settings& s) {
+  const auto o = s.options(take);
+  if (s.rule == "space") return splice::find_sign_boundaries(take, splice::signing_space{.space_fraction = s.space_fraction}, o);
+  return splice::find_sign_boundaries(take, splice::speed_minima{.space_fraction = s.space_fraction}, o);
 }
 
 std::string hands_rule_name(markers::hands_rule r) {
@@ -130,6 +130,7 @@ nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boun
           {"peak_speed_mm_s", b.peak_speed_mm_s},
           {"hands", b.hands},
           {"hands_rule", hands_rule_name(b.hands_chosen)},
+          {"rule", b.rule},
           {"notes", b.notes}};
 }
 
@@ -140,7 +141,7 @@ void run_segment(const segment_args& o) {
   const auto bo = o.bounds.options(take);
   if (const auto choice = guess_hands(take, bo.hands, bo.vertical_axis); !choice.refused.empty())
     throw usage_error(o.file + ": " + choice.refused + "; name the hand markers with --hands");
-  const auto b = find_sign_boundaries(take, bo);
+  const auto b = find_sign_boundaries(take, o.bounds);
   if (o.json) {
     auto j = boundaries_json(take, b);
     j["file"] = o.file;

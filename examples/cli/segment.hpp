@@ -30,7 +30,9 @@ axis axis_named(const std::string& name);
 /// here for the tool (segment.cpp): every command that guesses hands or finds signs calls these.
 markers::hand_choice guess_hands(const clip<double>& take, const std::vector<std::string>& names = {},
                                  axis vertical_axis = axis::z);
-splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const splice::boundary_options& o = {});
+/// The rule is --rule's ("speed": splice::speed_minima, "space": splice::signing_space) with
+/// --space-fraction; the defaults are the library's.
+splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const boundary_settings& s = {});
 
 /// "given", "by name" or "by movement".
 std::string hands_rule_name(markers::hands_rule r);

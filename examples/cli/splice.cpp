@@ -79,7 +79,7 @@ void run_splice(const splice_args& o) {
     }
     auto bounds = o.bounds;
     if (!o.ranges.empty()) bounds.range = o.ranges[o.ranges.size() == 1 ? 0 : i];
-    const auto b = find_sign_boundaries(rec.points, bounds.options(rec.points));
+    const auto b = find_sign_boundaries(rec.points, bounds);
     std::cout << in << ": sign at frames " << rec.points.frame_number(b.begin) << " to "
               << rec.points.frame_number(b.end - 1) << " (" << b.end - b.begin << " frames)\n";
     auto j = boundaries_json(rec.points, b);

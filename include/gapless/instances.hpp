@@ -68,8 +68,10 @@
       const clip<R>&, const filter::smoothing_options<R>&, const filter::clip_filter_options&);                       \
   GAPLESS_INSTANCE filter::filter_result<R> filter::smooth<filter::spline_order::quintic, R>(                         \
       const clip<R>&, const filter::smoothing_options<R>&, const filter::clip_filter_options&);                       \
-  GAPLESS_INSTANCE splice::sign_boundaries splice::find_sign_boundaries<R>(const clip<R>&,                            \
-                                                                          const splice::boundary_options&);           \
+  GAPLESS_INSTANCE splice::sign_boundaries splice::find_sign_boundaries<R, splice::speed_minima>(                      \
+      const clip<R>&, const splice::speed_minima&, const splice::boundary_options&);                                  \
+  GAPLESS_INSTANCE splice::sign_boundaries splice::find_sign_boundaries<R, splice::signing_space>(                     \
+      const clip<R>&, const splice::signing_space&, const splice::boundary_options&);                                 \
   GAPLESS_INSTANCE splice::sentence<R> splice::concatenate<R, splice::any_transition<R>, splice::any_duration>(       \
       std::span<const splice::sign<R>>, const splice::any_transition<R>&, const splice::any_duration&,                \
       const splice::concatenate_options&);                                                                            \

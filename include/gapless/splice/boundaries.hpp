@@ -10,7 +10,9 @@
 #include <cmath>
 #include <concepts>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,17 +24,6 @@
 
 namespace gapless::splice {
 
-/// How `find_sign_boundaries` decides.
-enum class boundary_rule {
-  /// The sign is the stretch between the end of the lift out of rest and the start of the
-  /// drop back: movement onset and offset from the hands' speed with hysteresis, then the
-  /// speed minima where the hands arrive in, and leave, the signing space.
-  hand_speed,
-  /// The thesis's signing-space box (ch. 3.3): the sign is the frames where a hand is inside
-  /// the box, first to last.
-  signing_space,
-};
-
 /// An axis-aligned box in the clip's coordinates (mm).
 struct box {
   Eigen::Vector3d min = Eigen::Vector3d::Constant(-1e300);
@@ -40,8 +31,8 @@ struct box {
   bool contains(const Eigen::Vector3d& p) const { return (p.array() >= min.array()).all() && (p.array() <= max.array()).all(); }
 };
 
+/// What every boundary rule shares: which hands, how their movement is found, which way is up.
 struct boundary_options {
-  boundary_rule rule = boundary_rule::hand_speed;
   /// Hand markers by name; empty = `markers::hand_markers`' rule (names with HAND, else WR).
   std::vector<std::string> hands = {};
   /// Hysteresis on the smoothed hand speed, as fractions of its peak in the take: the hands
@@ -52,18 +43,43 @@ struct boundary_options {
   double min_speed_mm_s = 30.0;
   /// Moving-average length of the speed (s).
   double smoothing_s = 0.05;
-  /// The hands are in signing space when lifted at least this fraction of their highest
-  /// lift above the rest height (rule hand_speed; and signing_space without a `space`).
-  double space_fraction = 0.3;
   /// A take whose hands rise less than this above rest has no lift to cut at: the sign is the
-  /// whole movement.
+  /// whole movement (for the rules that cut at a lift).
   double min_lift_mm = 50.0;
-  /// The signing-space box of rule signing_space; without it, the box is "above
-  /// rest + space_fraction × lift".
-  std::optional<box> space = {};
   axis vertical_axis = axis::z; ///< up (C3D labs: +z)
   /// Manual rows [first, second) of the sign: overrides every rule.
   std::optional<std::pair<index_type, index_type>> manual = {};
+};
+
+/// What a boundary rule is given: the take, its hands, their speed and height per row, and
+/// the movement `find_sign_boundaries` found from them (the rows from rest to rest).
+template <std::floating_point Real>
+struct boundary_context {
+  const clip<Real>& take;
+  std::span<const index_type> hands;
+  std::span<const double> speed;  ///< the hands' smoothed speed per row (mm/s; NaN where unknown)
+  std::span<const double> height; ///< the hands' height per row along `vertical_axis` (mm)
+  index_type onset = 0, offset = 0; ///< the movement: rows [onset, offset], both included
+  double rest_height_mm = 0;        ///< median height outside the movement
+  double lift_mm = 0;               ///< the highest rise above rest during the movement
+  const boundary_options& options;
+};
+
+/// A rule's decision: the sign's rows [begin, end) and why, one line per step, with frame
+/// numbers.
+struct boundary_cut {
+  index_type begin = 0, end = 0;
+  std::vector<std::string> notes;
+};
+
+/// A boundary rule for clips of scalar `Real`: `cut(context)` decides the sign inside the
+/// movement, and `name` says which rule decided (in `sign_boundaries::rule`). The library's
+/// rules are `speed_minima` (the default) and `signing_space`; a user's rule is any type
+/// with the same two members.
+template <class R, class Real>
+concept boundary_rule = std::floating_point<Real> && requires(const R& r, const boundary_context<Real>& c) {
+  { r.cut(c) } -> std::same_as<boundary_cut>;
+  { r.name } -> std::convertible_to<std::string_view>;
 };
 
 /// What `find_sign_boundaries` found, and why.
@@ -73,6 +89,7 @@ struct sign_boundaries {
   double rest_height_mm = 0, peak_lift_mm = 0, peak_speed_mm_s = 0;
   std::vector<std::string> hands;
   markers::hands_rule hands_chosen = markers::hands_rule::given; ///< how `hands` were chosen (`markers::guess_hands`)
+  std::string rule; ///< the rule that decided: its name, "manual", or "none" (no movement)
   std::vector<std::string> notes; ///< one line per decision, with frame numbers
 };
 
@@ -82,7 +99,7 @@ inline std::string frame_text(long frame) { return "frame " + std::to_string(fra
 
 /// From `from`, walks in direction `step` (±1) through a rise, if any, then down the fall to
 /// the local minimum of `s`; stops at `limit`.
-inline index_type walk_to_minimum(const std::vector<double>& s, index_type from, index_type limit, index_type step) {
+inline index_type walk_to_minimum(std::span<const double> s, index_type from, index_type limit, index_type step) {
   auto at = [&](index_type r) { return s[static_cast<std::size_t>(r)]; };
   index_type r = from;
   while (r != limit && at(r + step) > at(r)) r += step;
@@ -90,16 +107,135 @@ inline index_type walk_to_minimum(const std::vector<double>& s, index_type from,
   return r;
 }
 
+/// The whole movement as the sign, with the reason.
+template <std::floating_point Real>
+boundary_cut whole_movement(const boundary_context<Real>& c, std::string why) {
+  return {c.onset, c.offset + 1, {std::move(why)}};
+}
+
+/// The whole movement when the hands rise less than `min_lift_mm`, else nothing.
+template <std::floating_point Real>
+std::optional<boundary_cut> too_little_lift(const boundary_context<Real>& c) {
+  if (c.lift_mm >= c.options.min_lift_mm) return std::nullopt;
+  return whole_movement(c, "the hands rise only " + fixed(c.lift_mm) + " mm above rest (less than " +
+                               fixed(c.options.min_lift_mm) + " mm): no lift to cut at; the sign is the whole movement");
+}
+
+/// The first and last rows of the movement where `inside(row)`; nullopt when there is none.
+template <std::floating_point Real, class Inside>
+std::optional<std::pair<index_type, index_type>> rows_inside(const boundary_context<Real>& c, Inside inside) {
+  index_type first = -1, last = -1;
+  for (index_type r = c.onset; r <= c.offset; ++r)
+    if (inside(r)) {
+      if (first < 0) first = r;
+      last = r;
+    }
+  if (first < 0) return std::nullopt;
+  return std::pair{first, last};
+}
+
+/// Rows where the hands are lifted at least `fraction` of the peak lift above rest.
+template <std::floating_point Real>
+auto lifted(const boundary_context<Real>& c, double fraction) {
+  return [&c, fraction](index_type r) {
+    const double v = c.height[std::size_t(r)];
+    return std::isfinite(v) && v - c.rest_height_mm >= fraction * c.lift_mm;
+  };
+}
+
+template <std::floating_point Real>
+std::string lifted_text(const boundary_context<Real>& c, double fraction) {
+  return "lifted " + fixed(fraction * c.lift_mm) + " mm above rest (" + fixed(fraction, 2) + " of the peak lift " +
+         fixed(c.lift_mm) + " mm)";
+}
+
+template <std::floating_point Real>
+std::string rows_text(const boundary_context<Real>& c, index_type first, index_type last) {
+  return frame_text(c.take.frame_number(first)) + " to " + frame_text(c.take.frame_number(last));
+}
+
 } // namespace detail
 
-/// The boundaries of the sign in `take` (see `boundary_rule`). Every threshold is relative
-/// to the take itself, so a slow and a fast signer are cut alike. A take without movement
-/// above the thresholds comes back whole, with a note saying so. O(frames × hands).
-/// Throws on a manual range outside the take, hand names the take lacks, a guess of hands
-/// that `markers::guess_hands` refuses (a take of only gaps among them), or (without a manual range)
-/// hands that have no two consecutive valid frames to measure a speed from.
-template <std::floating_point Real>
-sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_options& o = {}) {
+/// The default rule: the sign is the stretch between the end of the lift out of rest and the
+/// start of the drop back — the speed minima where the hands arrive in, and leave, the
+/// signing space (lifted `space_fraction` of their peak lift above rest).
+struct speed_minima {
+  static constexpr const char* name = "speed minima";
+  /// The hands are in signing space when lifted at least this fraction of their highest
+  /// lift above the rest height.
+  double space_fraction = 0.3;
+
+  template <std::floating_point Real>
+  boundary_cut cut(const boundary_context<Real>& c) const {
+    if (auto whole = detail::too_little_lift(c)) return *whole;
+    const auto in = detail::rows_inside(c, detail::lifted(c, space_fraction));
+    if (!in) return detail::whole_movement(c, "the hands never enter the signing space; the sign is the whole movement");
+    const auto [first_in, last_in] = *in;
+    boundary_cut out{0, 0, {"hands " + detail::lifted_text(c, space_fraction) + " from " +
+                            detail::rows_text(c, first_in, last_in)}};
+    const index_type begin = detail::walk_to_minimum(c.speed, first_in, last_in, +1);
+    const index_type last = detail::walk_to_minimum(c.speed, last_in, begin, -1);
+    if (last - begin + 1 < std::max<index_type>(3, static_cast<index_type>(std::lround(0.1 * c.take.rate())))) {
+      // No stillness inside the signing space to end the lift at (one sweep up and down, as
+      // in a jump): the sign is the whole time in signing space.
+      out.begin = first_in;
+      out.end = last_in + 1;
+      out.notes.push_back("no speed minimum between the lift and the drop leaves a sign of 0.1 s or more; the sign "
+                          "is the whole time in signing space");
+      return out;
+    }
+    out.begin = begin;
+    out.end = last + 1;
+    out.notes.push_back("sign: from the speed minimum ending the lift, " + detail::frame_text(c.take.frame_number(begin)) +
+                        ", to the one starting the drop, " + detail::frame_text(c.take.frame_number(last)));
+    return out;
+  }
+};
+
+/// The thesis's signing-space rule (ch. 3.3): the sign is the frames where a hand is inside
+/// the signing space, first to last. The space is the box `space` when given, else "lifted
+/// `space_fraction` of the peak lift above rest".
+struct signing_space {
+  static constexpr const char* name = "signing space";
+  std::optional<box> space = {};
+  double space_fraction = 0.3;
+
+  template <std::floating_point Real>
+  boundary_cut cut(const boundary_context<Real>& c) const {
+    std::optional<std::pair<index_type, index_type>> in;
+    std::string space_text;
+    if (space) {
+      in = detail::rows_inside(c, [&](index_type r) {
+        for (index_type m : c.hands) {
+          const Eigen::Vector3d p = c.take.position(r, m).template cast<double>();
+          if (p.allFinite() && space->contains(p)) return true;
+        }
+        return false;
+      });
+      space_text = "inside the signing-space box";
+    } else {
+      if (auto whole = detail::too_little_lift(c)) return *whole;
+      in = detail::rows_inside(c, detail::lifted(c, space_fraction));
+      space_text = detail::lifted_text(c, space_fraction);
+    }
+    if (!in) return detail::whole_movement(c, "the hands never enter the signing space; the sign is the whole movement");
+    const auto [first_in, last_in] = *in;
+    return {first_in, last_in + 1,
+            {"signing space: hands " + space_text + " from " + detail::rows_text(c, first_in, last_in)}};
+  }
+};
+
+/// The boundaries of the sign in `take`: the hands' movement from rest to rest (onset and
+/// offset from their smoothed speed with hysteresis), then `rule` decides the sign inside it.
+/// Every threshold is relative to the take itself, so a slow and a fast signer are cut alike.
+/// A take without movement above the thresholds comes back whole, with a note saying so.
+/// O(frames × hands). Throws on a manual range outside the take, hand names the take lacks,
+/// a guess of hands that `markers::guess_hands` refuses (a take of only gaps among them), or
+/// (without a manual range) hands that have no two consecutive valid frames to measure a
+/// speed from.
+template <std::floating_point Real, class Rule>
+  requires boundary_rule<Rule, Real>
+sign_boundaries find_sign_boundaries(const clip<Real>& take, const Rule& rule, const boundary_options& o = {}) {
   using gapless::detail::expects;
   sign_boundaries out;
   const index_type n = take.frames();
@@ -124,6 +260,7 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
     });
     out.begin = b;
     out.end = e;
+    out.rule = "manual";
     out.notes.push_back("manual: " + detail::frame_text(take.frame_number(b)) + " to " +
                         detail::frame_text(take.frame_number(e - 1)));
     return out;
@@ -150,6 +287,7 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
       last_fast = r;
     }
   if (first_fast < 0) {
+    out.rule = "none";
     out.notes.push_back("no movement: the hands' speed never exceeds " + detail::fixed(high) +
                         " mm/s; the whole take is the sign");
     return out;
@@ -173,67 +311,25 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_opti
   for (index_type r = onset; r <= offset; ++r)
     if (std::isfinite(h[std::size_t(r)])) lift = std::max(lift, h[std::size_t(r)] - out.rest_height_mm);
   out.peak_lift_mm = lift;
-  if (lift < o.min_lift_mm && !(o.rule == boundary_rule::signing_space && o.space)) {
-    out.begin = onset;
-    out.end = offset + 1;
-    out.notes.push_back("the hands rise only " + detail::fixed(lift) + " mm above rest (less than " +
-                        detail::fixed(o.min_lift_mm) + " mm): no lift to cut at; the sign is the whole movement");
-    return out;
-  }
 
-  auto inside = [&](index_type r) {
-    if (o.rule == boundary_rule::signing_space && o.space) {
-      for (index_type m : hands) {
-        const Eigen::Vector3d p = take.position(r, m).template cast<double>();
-        if (p.allFinite() && o.space->contains(p)) return true;
-      }
-      return false;
-    }
-    const double v = h[std::size_t(r)];
-    return std::isfinite(v) && v - out.rest_height_mm >= o.space_fraction * lift;
-  };
-  index_type first_in = -1, last_in = -1;
-  for (index_type r = onset; r <= offset; ++r)
-    if (inside(r)) {
-      if (first_in < 0) first_in = r;
-      last_in = r;
-    }
-  if (first_in < 0) {
-    out.begin = onset;
-    out.end = offset + 1;
-    out.notes.push_back("the hands never enter the signing space; the sign is the whole movement");
-    return out;
-  }
-  const std::string space_text = o.rule == boundary_rule::signing_space && o.space
-                                     ? std::string("inside the signing-space box")
-                                     : "lifted " + detail::fixed(o.space_fraction * lift) + " mm above rest (" +
-                                           detail::fixed(o.space_fraction, 2) + " of the peak lift " +
-                                           detail::fixed(lift) + " mm)";
-  if (o.rule == boundary_rule::signing_space) {
-    out.begin = first_in;
-    out.end = last_in + 1;
-    out.notes.push_back("signing space: hands " + space_text + " from " + detail::frame_text(take.frame_number(first_in)) +
-                        " to " + detail::frame_text(take.frame_number(last_in)));
-    return out;
-  }
-  out.notes.push_back("hands " + space_text + " from " + detail::frame_text(take.frame_number(first_in)) + " to " +
-                      detail::frame_text(take.frame_number(last_in)));
-  const index_type begin = detail::walk_to_minimum(s, first_in, last_in, +1);
-  const index_type last = detail::walk_to_minimum(s, last_in, begin, -1);
-  if (last - begin + 1 < std::max<index_type>(3, static_cast<index_type>(std::lround(0.1 * take.rate())))) {
-    // No stillness inside the signing space to end the lift at (one sweep up and down, as
-    // in a jump): the sign is the whole time in signing space.
-    out.begin = first_in;
-    out.end = last_in + 1;
-    out.notes.push_back("no speed minimum between the lift and the drop leaves a sign of 0.1 s or more; the sign is "
-                        "the whole time in signing space");
-    return out;
-  }
-  out.begin = begin;
-  out.end = last + 1;
-  out.notes.push_back("sign: from the speed minimum ending the lift, " + detail::frame_text(take.frame_number(begin)) +
-                      ", to the one starting the drop, " + detail::frame_text(take.frame_number(last)));
+  const boundary_context<Real> context{take, hands, s, h, onset, offset, out.rest_height_mm, lift, o};
+  boundary_cut cut = rule.cut(context);
+  expects(onset <= cut.begin && cut.begin < cut.end && cut.end <= offset + 1, [&] {
+    return "find_sign_boundaries: rule \"" + std::string(std::string_view(rule.name)) + "\" cut rows [" +
+           std::to_string(cut.begin) + ", " + std::to_string(cut.end) + "), not a non-empty range inside the movement [" +
+           std::to_string(onset) + ", " + std::to_string(offset + 1) + ")";
+  });
+  out.begin = cut.begin;
+  out.end = cut.end;
+  out.rule = std::string(std::string_view(rule.name));
+  for (auto& note : cut.notes) out.notes.push_back(std::move(note));
   return out;
+}
+
+/// `find_sign_boundaries` with the default rule, `speed_minima`.
+template <std::floating_point Real>
+sign_boundaries find_sign_boundaries(const clip<Real>& take, const boundary_options& o = {}) {
+  return find_sign_boundaries(take, speed_minima{}, o);
 }
 
 /// The take cut to its sign plus `context_frames` rows on each side (fewer where the take
