@@ -138,13 +138,14 @@ TEST_CASE_TEMPLATE("pattern fill follows the donor: Nexus's lin_F + D - lin_D", 
   const vec3<Real> lin_d = (1 - w) * raw.position(b, 0) + w * raw.position(e, 0);
   CHECK((filled.clip.position(r, 1) - (lin_f + raw.position(r, 0) - lin_d)).norm() < Real(tolerance<Real>()));
   CHECK(filled.report.filled_gaps() == 2);
-  CHECK(filled.report.gaps[0].note == "donor A");
+  CHECK(filled.report.gaps[0].donors == std::vector<std::string>{"A"});
+  CHECK(fill::used_text(filled.report.gaps[0]) == "donor A");
 
   // The automatic donor of FOLLOWER is A (its offset from A changes least).
   const auto automatic = fill::fill_gaps(raw, fill::pattern{});
   CHECK(max_error(automatic.clip, truth, 5, 100, 180) < tolerance<Real>());
   for (const auto& g : automatic.report.gaps)
-    if (g.marker == "FOLLOWER") CHECK(g.note == "donor A");
+    if (g.marker == "FOLLOWER") CHECK(g.donors == std::vector<std::string>{"A"});
 
   // The donor missing inside the gap: declined, left NaN, reported.
   auto both = raw;
@@ -173,7 +174,7 @@ TEST_CASE_TEMPLATE("rigid-body fill rebuilds a marker of a turning body exactly"
   }
   // The automatic donors are the body's markers, not the loose one.
   const auto automatic = fill::fill_gaps(raw, fill::rigid_body{});
-  CHECK(automatic.report.gaps[0].note.find("LOOSE") == std::string::npos);
+  CHECK(std::ranges::find(automatic.report.gaps[0].donors, "LOOSE") == automatic.report.gaps[0].donors.end());
 
   // Edge gaps: left by default; under hold the marker keeps its place on the body.
   auto edge = truth;
@@ -251,7 +252,8 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
   CHECK(valid_samples_unchanged(raw, exact.clip));
   CHECK(max_error(exact.clip, truth, 4, 150, 350) < 10 * tolerance<Real>());
   REQUIRE(exact.report.gaps.size() == 1);
-  CHECK(exact.report.gaps[0].note == "donors A B C D");
+  CHECK(exact.report.gaps[0].donors == std::vector<std::string>{"A", "B", "C", "D"});
+  CHECK(fill::used_text(exact.report.gaps[0]) == "donors A B C D");
   // Automatic donors include LOOSE, which gets no weight; the default ridge costs little.
   const auto automatic = fill::fill_gaps(raw, fill::affine{});
   CHECK(valid_samples_unchanged(raw, automatic.clip));
@@ -269,7 +271,7 @@ TEST_CASE_TEMPLATE("affine fill: exact for a point moving with four non-coplanar
   }
   const auto passed_over = fill::fill_gaps(sparse, fill::affine{}, {.markers = {"E"}});
   REQUIRE(passed_over.report.filled_gaps() == 1);
-  CHECK(passed_over.report.gaps[0].note.find("SPARSE") == std::string::npos);
+  CHECK(std::ranges::find(passed_over.report.gaps[0].donors, "SPARSE") == passed_over.report.gaps[0].donors.end());
   CHECK(max_error(passed_over.clip, truth, 4, 150, 350) < 0.5);
 
   // A given donor missing in the gap: declined, NaN, reported. Bad donors: errors naming them.
@@ -330,16 +332,23 @@ TEST_CASE_TEMPLATE("auto fill: validated per gap, weighted toward what the recor
   CHECK(max_error(filled.clip, truth, 4, 100, 103) < 1.0);
   for (const auto& g : filled.report.gaps) {
     CAPTURE(g.marker);
-    if (g.outcome == fill::gap_outcome::filled) CHECK(!g.note.empty());
-    if (g.marker == "D") CHECK(g.note.rfind("rigid", 0) == 0); // the exact method leads the blend
+    if (g.outcome != fill::gap_outcome::filled) continue;
+    REQUIRE(!g.blend.empty());
+    double total = 0;
+    for (const auto& b : g.blend) total += b.weight;
+    CHECK(total == doctest::Approx(1.0));
+    if (g.marker == "D") CHECK(g.blend.front().method == "rigid body"); // the exact method leads the blend
   }
   // One candidate only: the best alone.
   const auto best = fill::fill_gaps(raw, fill::automatic{.combine = 1});
   for (const auto& g : best.report.gaps)
     if (g.marker == "D") {
-      CHECK(g.note.rfind("rigid body 1.00; expected error ", 0) == 0); // and the validation error it measured
-      REQUIRE(g.expected_error_mm.has_value());
+      CHECK(g.blend == std::vector<fill::blend_share>{{"rigid body", 1.0}});
+      REQUIRE(g.expected_error_mm.has_value()); // and the validation error it measured
       CHECK(*g.expected_error_mm < 1e-2);
+      CHECK(g.trial_gaps > 0);
+      CHECK(fill::used_text(g) == "rigid body 1.00; expected error " + gapless::detail::fixed(*g.expected_error_mm, 2) +
+                                      " mm (on " + std::to_string(g.trial_gaps) + " trial gaps)");
     }
   // Nothing to learn from and nothing to interpolate: declined, NaN, reported.
   auto lonely = truth.select_markers({"A"});
@@ -367,9 +376,11 @@ TEST_CASE_TEMPLATE("auto fill scores its candidates where the real gap's donors 
   for (const auto* result : {&two, &more})
     for (const auto& g : result->report.gaps)
       if (g.marker == "D") {
-        CAPTURE(g.note);
-        CHECK(g.note.rfind("rigid body 1.00 + linear 0.00", 0) == 0); // exact, so it leads
-        CHECK(g.note.find("spline") == std::string::npos);
+        CAPTURE(fill::used_text(g));
+        REQUIRE(g.blend.size() == 2);
+        CHECK(g.blend[0].method == "rigid body"); // exact, so it leads
+        CHECK(g.blend[1].method == "linear");
+        CHECK(fill::used_text(g).rfind("rigid body 1.00 + linear 0.00", 0) == 0);
       }
   CHECK(max_error(two.clip, truth, 3, 300, 360) == doctest::Approx(max_error(more.clip, truth, 3, 300, 360)));
 }
@@ -469,4 +480,29 @@ TEST_CASE("fill methods take designated initializers for any subset of their fie
   CHECK(a.donors.empty());
   CHECK(r.donors.size() == 3);
   CHECK(v.donors.empty());
+}
+
+TEST_CASE("fill reports: the words come from the record's fields (fill::used_text, describe, summary)") {
+  fill::gap_record g{"RWRB", 4, gapless::gap{119, 141, gapless::gap_kind::interior}};
+  g.donors = {"RWRA", "RFIN", "RELB"};
+  CHECK(fill::describe(g, 1) == "filled RWRB frames 120-141 (22 frames, interior): donors RWRA RFIN RELB");
+  g.donors.clear();
+  g.blend = {{"rigid body", 0.7}, {"pca", 0.3}};
+  CHECK(fill::used_text(g) == "rigid body 0.70 + pca 0.30; no evidence of its error (no room for a trial gap)");
+  g.expected_error_mm = 1.204;
+  g.trial_gaps = 6;
+  CHECK(fill::used_text(g) == "rigid body 0.70 + pca 0.30; expected error 1.20 mm (on 6 trial gaps)");
+  g.implausibility = "would move at 19.40 m/s";
+  CHECK(fill::describe(g, 101).find("frames 220-241") != std::string::npos);
+  CHECK(fill::describe(g).ends_with("; IMPLAUSIBLE, kept: would move at 19.40 m/s"));
+  fill::gap_record left{"LTOE", 9, gapless::gap{0, 40, gapless::gap_kind::leading}, fill::gap_outcome::edge_left};
+  CHECK(fill::describe(left) == "left   LTOE frames 1-40 (40 frames, leading): at the edge (edge policy: leave)");
+  left.outcome = fill::gap_outcome::method_declined;
+  left.note = "too few frames to learn from";
+  CHECK(fill::describe(left).ends_with(": the method could not fill it (too few frames to learn from)"));
+
+  const fill::fill_report report{"auto", {g, left}, {"LKneeAngles"}};
+  CHECK(fill::summary(report) == "method auto: filled 1 gaps (22 marker-frames); left 1 gaps (40 marker-frames); 1 "
+                                 "implausible fills kept on request (flagged); 1 model output (angles, forces, moments, "
+                                 "powers) left alone: LKneeAngles");
 }

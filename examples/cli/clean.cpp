@@ -128,7 +128,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     else
       throw usage_error("config: \"despike.method\" must be hampel or local-cubic, got \"" + method + "\"");
     log << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples"
-        << left_alone_note(result.report.left_alone) << '\n';
+        << left_alone_text(result.report.left_alone) << '\n';
     changed.note(c, result.clip);
     c = std::move(result.clip);
   }
@@ -137,7 +137,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     const auto lowpass = filter::butterworth_lowpass<double>(get<int>(l, "order", "lowpass"), cutoff, c.rate());
     auto result = filtfilt(c, lowpass, padding_of(get<std::string>(l, "padding", "lowpass")));
     log << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
-         << result.report.skipped.size() << " too short, left as they were" << left_alone_note(result.report.left_alone)
+         << result.report.skipped.size() << " too short, left as they were" << left_alone_text(result.report.left_alone)
          << '\n';
     changed.note(c, result.clip);
     c = std::move(result.clip);
@@ -184,7 +184,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     log << "[floor/heading] floor was at z = " << std::fixed << std::setprecision(1) << z0 << " mm, heading "
          << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y"
          << (rec.find_parameter("FORCE_PLATFORM", "CORNERS") ? "; force-plate corners moved with the markers" : "")
-         << std::defaultfloat << std::setprecision(6) << left_alone_note(model_outputs(c)) << '\n';
+         << std::defaultfloat << std::setprecision(6) << left_alone_text(model_outputs(c)) << '\n';
   }
   // The virtual markers get labels, descriptions, residuals (0: processed) and empty masks.
   const auto added = c.markers() - static_cast<index_type>(rec.labels.size());

@@ -67,16 +67,6 @@ inline std::vector<std::string> model_outputs(const clip<double>& c) {
   return out;
 }
 
-/// "; 70 model outputs left alone (angles, forces ...): LAnkleAngles, ..." or "".
-inline std::string left_alone_note(const std::vector<std::string>& names) {
-  if (names.empty()) return {};
-  std::string s = "; " + std::to_string(names.size()) + " model output" + (names.size() == 1 ? "" : "s") +
-                  " (angles, forces, moments, powers) left alone: ";
-  for (std::size_t i = 0; i < names.size() && i < 4; ++i) s += (i ? ", " : "") + names[i];
-  if (names.size() > 4) s += ", ...";
-  return s;
-}
-
 /// The gap report as a fixed-width table (like Vicon Nexus's quality tab).
 void print_gap_table(std::ostream& os, const gap_report& report, bool only_markers_with_gaps = false);
 

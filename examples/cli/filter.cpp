@@ -172,7 +172,7 @@ void run_filter(const filter_args& o) {
               << l.spikes << std::setw(16) << l.cutoff << std::setw(14) << l.skipped << '\n';
   }
   if (const auto outputs = model_outputs(c); !outputs.empty())
-    std::cout << left_alone_note(outputs).substr(2) << " (the filters work on markers)\n";
+    std::cout << left_alone_text(outputs).substr(2) << " (the filters work on markers)\n";
   changed.mark(rec);
   save(rec, o.in, o.out);
   std::cout << "wrote " << o.out << '\n';

@@ -51,21 +51,13 @@ fill::fill_result<double> fill_named(const std::string& name, const std::vector<
 inline const std::map<std::string, fill::edge_policy> edge_names{
     {"leave", fill::edge_policy::leave}, {"hold", fill::edge_policy::hold}, {"extrapolate", fill::edge_policy::extrapolate}};
 
+/// The report's summary, then a line per gap left (and per filled gap under `list_filled`, per
+/// flagged fill always), in the library's words (fill::summary, fill::describe).
 inline void print_fill_report(std::ostream& os, const clip<double>& c, const fill::fill_report& report, bool list_filled) {
-  os << "method " << report.method << ": filled " << report.filled_gaps() << " gaps (" << report.filled_frames()
-     << " marker-frames); left " << report.left_gaps() << " gaps (" << report.left_frames() << " marker-frames)";
-  if (report.flagged_gaps() > 0) os << "; " << report.flagged_gaps() << " implausible fills kept on request (flagged)";
-  os << left_alone_note(report.left_alone) << '\n';
-  for (const auto& g : report.gaps) {
-    const bool filled = g.outcome == fill::gap_outcome::filled;
-    if (filled && !list_filled && g.implausibility.empty()) continue;
-    std::string what = filled ? (g.note.empty() ? std::string("filled") : g.note) : std::string(to_string(g.outcome));
-    if (!filled && !g.note.empty()) what += " (" + g.note + ")";
-    if (!g.implausibility.empty()) what += filled ? "; IMPLAUSIBLE, kept: " + g.implausibility : ": " + g.implausibility;
-    os << (filled ? "  filled " : "  left   ") << g.marker << " frames " << c.frame_number(g.gap.begin) << "-"
-       << c.frame_number(g.gap.end - 1) << " (" << g.gap.size() << " frames, " << to_string(g.gap.kind) << "): " << what
-       << '\n';
-  }
+  os << fill::summary(report) << '\n';
+  for (const auto& g : report.gaps)
+    if (g.outcome != fill::gap_outcome::filled || list_filled || !g.implausibility.empty())
+      os << "  " << fill::describe(g, c.first_frame()) << '\n';
 }
 
 /// The filtfilt padding named on the command line or in a config: "matlab" or "scipy".

@@ -4,6 +4,8 @@
 /// The one shape of what a clip stage returns: the clip it made and the report of what it did.
 
 #include <concepts>
+#include <string>
+#include <vector>
 
 #include "gapless/core/clip.hpp"
 
@@ -23,5 +25,18 @@ struct result {
   gapless::clip<Real> clip;
   Report report;
 };
+
+/// The words every report uses for the points a stage left alone because they are not
+/// positions (model outputs: angles, forces, moments, powers): "; 2 model outputs (angles,
+/// forces, moments, powers) left alone: LKneeAngles, LHipPower" (at most four names, then
+/// "..."); empty for none.
+inline std::string left_alone_text(const std::vector<std::string>& names) {
+  if (names.empty()) return {};
+  std::string s = "; " + std::to_string(names.size()) + " model output" + (names.size() == 1 ? "" : "s") +
+                  " (angles, forces, moments, powers) left alone: ";
+  for (std::size_t i = 0; i < names.size() && i < 4; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > 4) s += ", ...";
+  return s;
+}
 
 } // namespace gapless

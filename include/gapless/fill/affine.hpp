@@ -138,8 +138,7 @@ auto affine_predictor(const clip<Real>& raw, const affine& method) {
     normal.diagonal().array() += method.ridge * normal.diagonal().mean() + 1e-12;
     const Eigen::VectorXd w = normal.ldlt().solve(rhs);
     if (!w.allFinite()) return std::nullopt;
-    prediction<Real> p{{}, "donors"};
-    for (const index_type d : donors) p.note += " " + raw.marker_name(d);
+    prediction<Real> p{{}, {}, donors};
     p.positions.reserve(static_cast<std::size_t>(rows.size()));
     for (index_type r = rows.lo; r <= rows.hi; ++r) {
       const auto base = raw.position(r, donors[0]);

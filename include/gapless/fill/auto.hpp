@@ -23,7 +23,6 @@
 #include <limits>
 #include <optional>
 #include <span>
-#include <sstream>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -272,18 +271,11 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
                                          static_cast<std::size_t>(method.combine), 1e-6, make);
         if (chosen.empty()) return std::nullopt;
         prediction<Real> p;
-        std::ostringstream note;
-        note.precision(2);
-        for (std::size_t i = 0; i < chosen.size(); ++i)
-          note << (i ? " + " : "") << candidate_names[chosen[i].candidate] << ' ' << std::fixed << chosen[i].weight;
-        if (windows.empty()) {
-          note << "; no evidence of its error (no room for a trial gap)";
-        } else {
+        for (const auto& c : chosen) p.blend.push_back({candidate_names[c.candidate], c.weight});
+        if (!windows.empty()) {
           p.expected_error_mm = std::sqrt(chosen.front().mean_squared_error);
-          note << "; expected error " << std::fixed << *p.expected_error_mm << " mm (on " << windows.size()
-               << " trial gaps)";
+          p.trial_gaps = static_cast<index_type>(windows.size());
         }
-        p.note = note.str();
         // Boundary rows are the data; the gap's rows the weighted mean (already blended, so
         // the driver's own blending leaves them as they are).
         for (index_type r = rows.lo; r <= rows.hi; ++r) {

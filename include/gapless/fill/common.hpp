@@ -65,14 +65,19 @@ struct gap_rows {
   index_type size() const noexcept { return hi - lo + 1; }
 };
 
-/// A method's rebuild of one gap: positions over the gap's `gap_rows`, a note for the
-/// report, and the error it expects (mm, when it measured one). A prediction with no
-/// positions declines the gap, its note saying why.
+/// A method's rebuild of one gap: positions over the gap's `gap_rows`, and what the report
+/// says of it (`gap_record`'s fields of the same names): the method's own words, the markers
+/// it followed, the error it expects (mm, when it measured one), and for `automatic` the
+/// blend and its trial gaps. A prediction with no positions declines the gap, its note
+/// saying why.
 template <class Real>
 struct prediction {
-  std::vector<typename clip<Real>::point> positions;
-  std::string note;
+  std::vector<typename clip<Real>::point> positions{};
+  std::string note{};
+  std::vector<index_type> donors{};
   std::optional<double> expected_error_mm{};
+  std::vector<blend_share> blend{};
+  index_type trial_gaps = 0;
 };
 
 namespace detail {

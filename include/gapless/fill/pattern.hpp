@@ -83,7 +83,7 @@ auto predictor(const clip<Real>& raw, const pattern& method, const fill_options&
       }
     }
     if (!donor || *donor == m || !detail::valid_over(raw, *donor, rows.lo, rows.hi)) return std::nullopt;
-    prediction<Real> p{{}, "donor " + raw.marker_name(*donor)};
+    prediction<Real> p{{}, {}, {*donor}};
     p.positions.reserve(static_cast<std::size_t>(rows.size()));
     for (index_type r = rows.lo; r <= rows.hi; ++r) p.positions.push_back(raw.position(r, *donor));
     return p;

@@ -20,12 +20,12 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/detail/numbers.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/core/gaps.hpp"
 #include "gapless/fill/report.hpp"
@@ -88,13 +88,7 @@ inline double quantile_of(std::vector<double>& v, double q) {
   return v[k];
 }
 
-inline std::string fixed(double value, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << value;
-  return s.str();
-}
+using gapless::detail::fixed;
 
 template <class Real>
 bool row_valid(const clip<Real>& c, index_type r, index_type m) {

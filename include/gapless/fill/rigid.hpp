@@ -165,9 +165,7 @@ auto rigid_predictor(const clip<Real>& raw, const rigid_body& method) {
       }
     }
     if (donors.size() < 3) return std::nullopt;
-    prediction<Real> p{rigid_prediction(raw, m, g, rows, donors), "donors"};
-    for (const index_type d : donors) p.note += " " + raw.marker_name(d);
-    return p;
+    return prediction<Real>{rigid_prediction(raw, m, g, rows, donors), {}, std::move(donors)};
   };
 }
 

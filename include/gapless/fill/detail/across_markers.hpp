@@ -100,7 +100,10 @@ fill_result<Real> fill_across_markers(const clip<Real>& raw, std::string method_
         if (predicted && static_cast<index_type>(predicted->positions.size()) == rows.size() &&
             write_blended(raw, result.clip, m, gaps[k], rows, predicted->positions)) {
           record.note = predicted->note;
+          for (const index_type d : predicted->donors) record.donors.push_back(raw.marker_name(d));
           record.expected_error_mm = predicted->expected_error_mm;
+          record.blend = predicted->blend;
+          record.trial_gaps = predicted->trial_gaps;
         } else {
           record.outcome = gap_outcome::method_declined;
           if (predicted) record.note = predicted->note;
