@@ -186,7 +186,7 @@ int run(int argc, char** argv) {
     std::cout << (setting == 0 ? "\none marker missing" : "\nwith its nearest neighbour missing too")
               << ": mean 3-D error over the gap (mm), trials per length in ()\n";
     std::cout << std::left << std::setw(10) << "method";
-    for (const double l : lengths) std::cout << std::right << std::setw(10) << (std::to_string(l).substr(0, 4) + " s");
+    for (const double l : lengths) std::cout << std::right << std::setw(11) << (std::to_string(l).substr(0, 4) + " s");
     std::cout << '\n';
     for (const auto& m : all) {
       std::cout << std::left << std::setw(10) << m.name;
@@ -195,13 +195,13 @@ int run(int argc, char** argv) {
         const int declined = error[setting][l][m.name + " declined"].second;
         std::ostringstream cell;
         cell << std::fixed << std::setprecision(2) << (e.second ? e.first / e.second : NAN);
-        if (declined) cell << '/' << declined;
-        std::cout << std::right << std::setw(10) << cell.str();
+        if (declined) cell << '/' << declined; // up to "123.45/160": 10 characters, and a space between cells
+        std::cout << std::right << std::setw(11) << cell.str();
       }
       std::cout << '\n';
     }
     std::cout << "trials   ";
-    for (const double l : lengths) std::cout << std::right << std::setw(10) << error[setting][l]["trials"].second;
+    for (const double l : lengths) std::cout << std::right << std::setw(11) << error[setting][l]["trials"].second;
     std::cout << '\n';
   }
   if (args.csv)
