@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The full-body-with-fingers template on the shared sign-language take M1_02_v2_gest1_sample0
-// (83 markers, 120 Hz): calibration, inverse kinematics, the marker residual per segment (skin
-// moves on bone: a few millimetres is normal, the forearm's wrist markers more, since the
-// radius turns about the ulna), bone lengths constant; and a template whose markers the take
-// does not have. Needs the shared recordings; skips visibly without them.
+// The built-in templates on the shared recordings: full-body-fingers-83 on the sign-language take
+// M1_02_v2_gest1_sample0 (83 markers, 120 Hz) and plug-in-gait on the PiG takes — calibration,
+// inverse kinematics, the marker residual per segment (skin moves on bone: a few millimetres is
+// normal, the forearm's wrist markers more, since the radius turns about the ulna), bone
+// lengths constant; and templates whose markers a take does not have or never sees. Needs the
+// shared recordings; skips visibly without them.
 #include <doctest/doctest.h>
 
 #include <gapless/skeleton/calibrate.hpp>
@@ -19,6 +20,28 @@
 
 namespace sk = gapless::skeleton;
 
+namespace {
+
+/// Each segment's marker residual RMS (mm) over the frames where its markers are seen, printed.
+std::map<std::string, double> residual_per_segment(const sk::body<double>& b, const sk::motion<double>& m) {
+  std::map<std::string, std::pair<double, long>> sums;
+  for (Eigen::Index r = 0; r < m.residual_mm.rows(); ++r)
+    for (Eigen::Index i = 0; i < m.residual_mm.cols(); ++i)
+      if (const double e = m.residual_mm(r, i); std::isfinite(e)) {
+        auto& sum = sums[b.joints[static_cast<std::size_t>(b.markers[static_cast<std::size_t>(i)].segment)].name];
+        sum.first += e * e;
+        ++sum.second;
+      }
+  std::map<std::string, double> out;
+  for (const auto& [segment, sum] : sums) {
+    out[segment] = std::sqrt(sum.first / double(sum.second));
+    std::printf("%-14s %6.2f mm RMS\n", segment.c_str(), out[segment]);
+  }
+  return out;
+}
+
+} // namespace
+
 TEST_CASE("full-body-fingers-83 on the sign-language take: calibrated, solved, residuals per segment") {
   if (!gapless::testing::have_real_data()) return;
   const auto rec = gapless::c3d::read(gapless::testing::real_data_dir() / "M1_02_v2_gest1_sample0.c3d");
@@ -27,22 +50,11 @@ TEST_CASE("full-body-fingers-83 on the sign-language take: calibrated, solved, r
   CHECK(cal.skeleton.marker_count() == 83);
   CHECK(cal.rms_mm < cal.first_rms_mm);
   const auto m = sk::solve_motion(cal.skeleton, take);
-  std::map<std::string, std::pair<double, long>> per_segment;
-  for (Eigen::Index r = 0; r < m.residual_mm.rows(); ++r)
-    for (Eigen::Index i = 0; i < m.residual_mm.cols(); ++i) {
-      const double e = m.residual_mm(r, i);
-      REQUIRE(std::isfinite(e)); // the take has no gaps
-      auto& [sum, n] = per_segment[cal.skeleton.joints[static_cast<std::size_t>(cal.skeleton.markers[static_cast<std::size_t>(i)].segment)].name];
-      sum += e * e;
-      ++n;
-    }
-  for (const auto& entry : per_segment) { // not a structured binding: clang 14 cannot capture one
-    const std::string& segment = entry.first;
-    const double rms = std::sqrt(entry.second.first / double(entry.second.second));
-    std::printf("%-14s %6.2f mm RMS\n", segment.c_str(), rms);
+  CHECK(m.residual_mm.allFinite()); // the take has no gaps
+  for (const auto& entry : residual_per_segment(cal.skeleton, m)) { // not a structured binding: clang 14 cannot capture one
     // Fingers and legs within a few millimetres; the arms' skin and the forearm's twist more.
-    const bool forearm = segment.find("ForeArm") != std::string::npos;
-    CHECK_MESSAGE(rms < (forearm ? 25.0 : 12.0), segment);
+    const bool forearm = entry.first.find("ForeArm") != std::string::npos;
+    CHECK_MESSAGE(entry.second < (forearm ? 25.0 : 12.0), entry.first);
   }
   // Bone lengths are constant by construction: joint distances equal the offsets' norms.
   for (std::size_t r = 0; r < m.poses.size(); r += 50) {
@@ -51,6 +63,32 @@ TEST_CASE("full-body-fingers-83 on the sign-language take: calibrated, solved, r
       CHECK((joints.col(j) - joints.col(cal.skeleton.joints[static_cast<std::size_t>(j)].parent)).norm() ==
             doctest::Approx(sk::bone_length(cal.skeleton, j)).epsilon(1e-9));
   }
+}
+
+TEST_CASE("plug-in-gait on the shared PiG recordings: the wands where a take has them, residuals per segment") {
+  if (!gapless::testing::have_real_data()) return;
+  struct expectation {
+    const char* file = "";
+    std::size_t markers = 0; ///< the take's PiG markers: its optional ones differ
+    double trunk_mm = 0, others_mm = 0;
+  };
+  // Walking: skin on bone, a few millimetres. The tennis serve: the spine bends (the thorax
+  // markers are not one rigid body) and the thigh wands wobble. test1 (c3d.org sample00) was
+  // made from a rigid-segment model: its markers ride on the skeleton to a fraction of a mm.
+  for (const expectation e : {expectation{"PiG_Motion-FlatFoot-Full.c3d", 35, 6, 6}, expectation{"kinematics_tennis_serve.c3d", 39, 25, 18},
+                              expectation{"test1.c3d", 40, 1.5, 1.5}}) {
+    CAPTURE(e.file);
+    const auto rec = gapless::c3d::read(gapless::testing::real_data_dir() / e.file);
+    const auto cal = sk::calibrate(sk::templates::by_name("plug-in-gait"), rec.points);
+    CHECK(static_cast<std::size_t>(cal.skeleton.marker_count()) == e.markers);
+    const auto m = sk::solve_motion(cal.skeleton, rec.points);
+    for (const auto& entry : residual_per_segment(cal.skeleton, m))
+      CHECK_MESSAGE(entry.second < (entry.first == "Thorax" ? e.trunk_mm : e.others_mm), entry.first);
+  }
+  // Markers a template needs that the take holds but never sees are named.
+  const auto hip = gapless::c3d::read(gapless::testing::real_data_dir() / "FunctionalLHip.c3d");
+  CHECK_THROWS_WITH_AS(sk::calibrate(sk::templates::plug_in_gait(), hip.points),
+                       doctest::Contains("markers C7, T10, CLAV, STRN, LFHD, RFHD, LBHD, RBHD, RSHO"), gapless::invalid_argument);
 }
 
 TEST_CASE("a template whose markers the take does not have is refused, naming them") {

@@ -12,8 +12,10 @@
 #include "synth/signer.hpp"
 #include "synth/takes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -173,4 +175,24 @@ TEST_CASE("calibrated on the raw take (jitter, gaps, a finger swap, spikes, floo
   const auto& r = raw_result();
   print(r.recovered, "raw");
   check_goals(r.recovered);
+}
+
+TEST_CASE("optional markers ride on their segment when the take sees them and are left out when it does not") {
+  auto t = sk::templates::thesis_upper_body();
+  auto& thorax = t.segments.front();
+  thorax.markers.erase(std::find(thorax.markers.begin(), thorax.markers.end(), "RBAK"));
+  thorax.optional_markers = {"RBAK", "SACR"}; // the signer has RBAK, no SACR
+  auto take = gapless::synth::perform({"mother"}, 3).truth;
+  const auto with = sk::calibrate(t, take);
+  CHECK(with.skeleton.marker_count() == 41);
+  CHECK(with.skeleton.markers.back().name != "SACR");
+  const auto rbak = take.marker_index("RBAK");
+  for (gapless::index_type row = 0; row < take.frames(); ++row)
+    take.set_position(row, rbak, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  const auto without = sk::calibrate(t, take);
+  CHECK(without.skeleton.marker_count() == 40);
+  for (const auto& m : without.skeleton.markers) CHECK(m.name != "RBAK");
+  // A required marker never seen is named.
+  CHECK_THROWS_WITH_AS(sk::calibrate(sk::templates::thesis_upper_body(), take),
+                       doctest::Contains("marker RBAK of template 'thesis-41' is in the take but never seen"), gapless::invalid_argument);
 }

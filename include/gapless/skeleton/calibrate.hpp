@@ -129,9 +129,10 @@ inline std::vector<index_type> template_parents(const skeleton_template& t) {
       return "skeleton template '" + t.name + "': " + seg.kind + " joint '" + seg.name + "' has " +
              std::to_string(seg.axes.size()) + " axes; it needs " + std::to_string(axes_needed);
     });
-    for (const auto& m : seg.markers)
-      expects(markers_seen.insert(markers::marker_label(m)).second,
-              [&] { return "skeleton template '" + t.name + "': marker '" + m + "' is on two segments"; });
+    for (const auto* list : {&seg.markers, &seg.optional_markers})
+      for (const auto& m : *list)
+        expects(markers_seen.insert(markers::marker_label(m)).second,
+                [&] { return "skeleton template '" + t.name + "': marker '" + m + "' is on two segments"; });
   }
   return parent;
 }
@@ -151,27 +152,34 @@ calibration<Real> calibrate(const skeleton_template& t, const clip<Real>& take, 
   const auto parent = detail::template_parents(t);
   const auto segments = t.segments.size();
 
-  // Markers: every template marker must be in the take.
+  // Markers: every template marker must be in the take; an optional one is used when the take
+  // has it and sees it at least once.
   std::vector<std::string> names;
   std::vector<index_type> segment_of;
-  for (std::size_t s = 0; s < segments; ++s)
-    for (const auto& m : t.segments[s].markers) {
-      names.push_back(m);
-      segment_of.push_back(static_cast<index_type>(s));
-    }
-  std::vector<index_type> column(names.size(), -1);
+  std::vector<index_type> column;
   {
     std::vector<std::string> labels;
     for (index_type m = 0; m < take.markers(); ++m) labels.push_back(markers::marker_label(take.marker_name(m)));
-    std::vector<std::string> missing;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const auto want = markers::marker_label(names[i]);
+    const auto column_of = [&](const std::string& name) -> index_type {
+      const auto want = markers::marker_label(name);
       for (std::size_t m = 0; m < labels.size(); ++m)
-        if (labels[m] == want && take.is_position(static_cast<index_type>(m))) {
-          column[i] = static_cast<index_type>(m);
-          break;
+        if (labels[m] == want && take.is_position(static_cast<index_type>(m))) return static_cast<index_type>(m);
+      return -1;
+    };
+    std::vector<std::string> missing;
+    for (std::size_t s = 0; s < segments; ++s) {
+      for (const auto& m : t.segments[s].markers) {
+        names.push_back(m);
+        segment_of.push_back(static_cast<index_type>(s));
+        column.push_back(column_of(m));
+        if (column.back() < 0) missing.push_back(m);
+      }
+      for (const auto& m : t.segments[s].optional_markers)
+        if (const index_type c = column_of(m); c >= 0 && take.marker(c).array().isFinite().any()) {
+          names.push_back(m);
+          segment_of.push_back(static_cast<index_type>(s));
+          column.push_back(c);
         }
-      if (column[i] < 0) missing.push_back(names[i]);
     }
     expects(missing.empty(), [&] {
       return "calibrate: the take has no marker " + detail::joined(missing, ", ") + " of template '" + t.name +
@@ -201,6 +209,17 @@ calibration<Real> calibrate(const skeleton_template& t, const clip<Real>& take, 
                ": add markers to the template or give the joint fewer degrees of freedom";
       });
     }
+  }
+  // Every marker the template needs is seen at least once.
+  {
+    std::vector<std::string> empty;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (!take.marker(column[i]).array().isFinite().any()) empty.push_back(names[i]);
+    expects(empty.empty(), [&] {
+      return "calibrate: " + std::string(empty.size() == 1 ? "marker " : "markers ") + detail::joined(empty, ", ") + " of template '" +
+             t.name + (empty.size() == 1 ? "' is" : "' are") + " in the take but never seen (a gap in every frame); choose or write a template without " +
+             (empty.size() == 1 ? "it" : "them");
+    });
   }
 
   calibration<Real> out;
