@@ -196,3 +196,21 @@ TEST_CASE("optional markers ride on their segment when the take sees them and ar
   CHECK_THROWS_WITH_AS(sk::calibrate(sk::templates::thesis_upper_body(), take),
                        doctest::Contains("marker RBAK of template 'thesis-41' is in the take but never seen"), gapless::invalid_argument);
 }
+
+TEST_CASE("solve_motion on two threads gives the one-thread result, chunk for chunk") {
+  const auto& r = clean_result();
+  auto take = gapless::synth::perform({"mother", "pretty"}, 3).truth;
+  const auto once = take;
+  while (take.frames() <= 2 * sk::ik_chunk_rows) take.append_frames(once); // three chunks at least
+  sk::ik_options one, two;
+  two.threads = 2;
+  const auto a = sk::solve_motion(r.calibration.skeleton, take, one), b = sk::solve_motion(r.calibration.skeleton, take, two);
+  REQUIRE(a.poses.size() == b.poses.size());
+  bool same = a.iterations == b.iterations && a.residual_mm.cwiseEqual(b.residual_mm).all();
+  for (std::size_t f = 0; f < a.poses.size() && same; ++f) {
+    same = a.poses[f].root_position == b.poses[f].root_position;
+    for (std::size_t j = 0; j < a.poses[f].rotations.size() && same; ++j) same = a.poses[f].rotations[j].coeffs() == b.poses[f].rotations[j].coeffs();
+  }
+  CHECK(same);
+  CHECK(a.rms_mm[static_cast<std::size_t>(sk::ik_chunk_rows)] < 1.0); // a cold start at a chunk's first row lands on the pose
+}

@@ -13,11 +13,14 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <concepts>
+#include <exception>
 #include <limits>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
@@ -43,6 +46,8 @@ struct ik_options {
   /// twist of a segment without markers) then stays where the previous frame left it instead
   /// of following the noise.
   double damping = 1;
+  /// `solve_motion`: the solvers (threads) sharing the take's chunks of rows.
+  unsigned threads = 1;
 };
 
 namespace detail {
@@ -505,11 +510,17 @@ void interpolate_undecided(const body<Real>& b, motion<Real>& m) {
   }
 }
 
+/// Rows solved in one run of warm starts: `solve_motion` starts cold at each multiple, so that
+/// its result does not depend on how many threads share the take.
+inline constexpr index_type ik_chunk_rows = 1000;
+
 /// Inverse kinematics of every frame of `take`: each frame starts from the one before (the
-/// first, and any frame after one where nothing was seen, from `initial_pose`); a frame whose
-/// warm start ends more than three robust scales off is solved again from `initial_pose` and
-/// the better kept. A joint no seen marker decides over a run of frames is interpolated
-/// across it (`interpolate_undecided`). Throws when none of the body's markers is in the take.
+/// first of every `ik_chunk_rows`, and any frame after one where nothing was seen, from
+/// `initial_pose`); a frame whose warm start ends more than three robust scales off is solved
+/// again from `initial_pose` and the better kept. A joint no seen marker decides over a run of
+/// frames is interpolated across it (`interpolate_undecided`). `options.threads` solvers share
+/// the chunks (the result is the same for any count). Throws when none of the body's markers is
+/// in the take.
 template <std::floating_point Real>
 motion<Real> solve_motion(const body<Real>& b, const clip<Real>& take, const ik_options& options = {}) {
   motion<Real> out;
@@ -519,35 +530,58 @@ motion<Real> solve_motion(const body<Real>& b, const clip<Real>& take, const ik_
     return "inverse kinematics: none of the " + std::to_string(b.markers.size()) + " markers of skeleton '" + b.name +
            "' is in the take; use a template that names its markers";
   });
-  ik_solver<Real> solver(b, options);
   const auto frames = take.frames();
   out.poses.resize(static_cast<std::size_t>(frames));
   out.residual_mm.resize(frames, b.marker_count());
   out.rms_mm.resize(static_cast<std::size_t>(frames));
-  Eigen::Matrix<Real, 3, Eigen::Dynamic> targets;
-  std::vector<Real> residual(b.markers.size()), other(b.markers.size());
-  bool have_previous = false;
-  pose<Real> current;
-  for (index_type r = 0; r < frames; ++r) {
-    marker_targets(take, out.columns, r, targets);
-    if (!have_previous) current = solver.initial_pose(targets);
-    Real rms = solver.solve(targets, current, residual);
-    out.iterations += solver.iterations();
-    if (have_previous && std::isfinite(rms) && rms > Real(3 * options.scale_mm)) {
-      pose<Real> cold = solver.initial_pose(targets);
-      const Real cold_rms = solver.solve(targets, cold, other);
-      out.iterations += solver.iterations();
-      if (cold_rms < rms) {
-        current = cold;
-        rms = cold_rms;
-        residual.swap(other);
+  const index_type chunks = (frames + ik_chunk_rows - 1) / ik_chunk_rows;
+  std::atomic<index_type> next{0};
+  std::atomic<index_type> iterations{0};
+  const index_type workers = std::clamp<index_type>(index_type(options.threads), 1, std::max<index_type>(chunks, 1));
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+  const auto work = [&](index_type worker) {
+    try {
+      ik_solver<Real> solver(b, options);
+      Eigen::Matrix<Real, 3, Eigen::Dynamic> targets;
+      std::vector<Real> residual(b.markers.size()), other(b.markers.size());
+      pose<Real> current;
+      index_type count = 0;
+      for (index_type chunk; (chunk = next++) < chunks;) {
+        bool have_previous = false;
+        for (index_type r = chunk * ik_chunk_rows; r < std::min(frames, (chunk + 1) * ik_chunk_rows); ++r) {
+          marker_targets(take, out.columns, r, targets);
+          if (!have_previous) current = solver.initial_pose(targets);
+          Real rms = solver.solve(targets, current, residual);
+          count += solver.iterations();
+          if (have_previous && std::isfinite(rms) && rms > Real(3 * options.scale_mm)) {
+            pose<Real> cold = solver.initial_pose(targets);
+            const Real cold_rms = solver.solve(targets, cold, other);
+            count += solver.iterations();
+            if (cold_rms < rms) {
+              current = cold;
+              rms = cold_rms;
+              residual.swap(other);
+            }
+          }
+          have_previous = std::isfinite(rms);
+          out.poses[static_cast<std::size_t>(r)] = current;
+          out.rms_mm[static_cast<std::size_t>(r)] = rms;
+          for (std::size_t m = 0; m < residual.size(); ++m) out.residual_mm(r, static_cast<Eigen::Index>(m)) = residual[m];
+        }
       }
+      iterations += count;
+    } catch (...) {
+      errors[static_cast<std::size_t>(worker)] = std::current_exception();
     }
-    have_previous = std::isfinite(rms);
-    out.poses[static_cast<std::size_t>(r)] = current;
-    out.rms_mm[static_cast<std::size_t>(r)] = rms;
-    for (std::size_t m = 0; m < residual.size(); ++m) out.residual_mm(r, static_cast<Eigen::Index>(m)) = residual[m];
-  }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (index_type w = 1; w < workers; ++w) pool.emplace_back(work, w);
+    work(0);
+  } // the jthreads join here
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  out.iterations = iterations;
   interpolate_undecided(b, out);
   return out;
 }
