@@ -5,6 +5,7 @@
 
 #include "gapless/fill/affine.hpp"
 #include "gapless/fill/auto.hpp"
+#include "gapless/fill/body_plausibility.hpp"
 #include "gapless/fill/bridge.hpp"
 #include "gapless/fill/channelwise.hpp"
 #include "gapless/fill/common.hpp"
