@@ -21,7 +21,7 @@ file(GLOB gapless_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/
 if(CLI11_FOUND AND nlohmann_json_FOUND AND TARGET gapless_c3d AND gapless_cli_sources)
   add_executable(gapless-cli ${gapless_cli_sources})
   set_target_properties(gapless-cli PROPERTIES OUTPUT_NAME gapless)
-  target_link_libraries(gapless-cli PRIVATE gapless_c3d gapless_synth CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(gapless-cli PRIVATE gapless_c3d gapless_synth gapless_bvh CLI11::CLI11 nlohmann_json::nlohmann_json)
   # `gapless view`'s page: edited as view/player.html, compiled in as bytes.
   set(gapless_player_header ${CMAKE_CURRENT_BINARY_DIR}/generated/view/player_html.hpp)
   add_custom_command(OUTPUT ${gapless_player_header}

@@ -16,6 +16,12 @@ target_link_libraries(gapless_test_instances PUBLIC gapless::gapless)
 
 # One executable per *_test.cpp, so ctest runs them in parallel and names failures by file.
 file(GLOB gapless_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# skeleton_bvh_test checks the tool's skeleton conversions (examples/cli/skeleton_json.cpp,
+# skeleton_bvh.cpp), which need nlohmann_json, as the tool does.
+find_package(nlohmann_json 3 QUIET)
+if(NOT nlohmann_json_FOUND OR NOT TARGET gapless_c3d)
+  list(REMOVE_ITEM gapless_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/skeleton_bvh_test.cpp)
+endif()
 foreach(source IN LISTS gapless_test_sources)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -34,6 +40,14 @@ foreach(source IN LISTS gapless_test_sources)
   endif()
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
+
+if(TARGET skeleton_bvh_test)
+  target_sources(skeleton_bvh_test PRIVATE ${PROJECT_SOURCE_DIR}/examples/cli/skeleton_json.cpp
+                                           ${PROJECT_SOURCE_DIR}/examples/cli/skeleton_bvh.cpp
+                                           ${PROJECT_SOURCE_DIR}/examples/cli/json_text.cpp)
+  target_link_libraries(skeleton_bvh_test PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(skeleton_bvh_test PRIVATE GAPLESS_TEMPLATES_DIR="${PROJECT_SOURCE_DIR}/examples/templates")
+endif()
 
 # CLI tests: shell scripts run against the built tool.
 if(TARGET gapless-cli)

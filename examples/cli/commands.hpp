@@ -105,6 +105,17 @@ struct demo_args {
 };
 void run_demo(const demo_args& o);
 
+struct skeleton_args {
+  std::string in, out, template_name, write_template;
+  std::optional<index_type> reference_frame; ///< the file's frame number (not the row)
+};
+void run_skeleton(const skeleton_args& o);
+
+struct bvh_args {
+  std::string in, out, template_name, skeleton, print_joints, units = "mm";
+};
+void run_bvh(const bvh_args& o);
+
 /// `gapless plot`: write_plot, then "wrote OUT: what it drew".
 void run_plot(const plot_request& o);
 

@@ -19,6 +19,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <gapless/skeleton/template.hpp>
+
 #include "checks.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -299,7 +301,51 @@ void add_view(CLI::App& app) {
   sub->add_option("--vertical", o->vertical, "The vertical axis (auto: the axis the head is above the trunk along, else POINT:Y_SCREEN, else z)")
       ->check(CLI::IsMember({"auto", "x", "y", "z"}))
       ->capture_default_str();
+  sub->add_option("--skeleton", o->skeleton,
+                  "Draw a skeleton's bones beside the markers: a file gapless skeleton wrote, or a template (built-in name or "
+                  "FILE.json) calibrated to each take");
   sub->callback([o] { write_view(*o, std::cout); });
+}
+
+/// The built-in skeleton templates, for --help: "thesis-41, full-body-fingers-83, ...".
+std::string template_names() {
+  std::string out;
+  for (const auto& n : skeleton::templates::names()) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+void add_skeleton(CLI::App& app) {
+  auto o = std::make_shared<skeleton_args>();
+  auto* sub = app.add_subcommand("skeleton", "Calibrate a skeleton template to a take: joint centres, axes, bone and marker "
+                                             "offsets, with a report of what decided each");
+  sub->add_option("IN", o->in, "C3D take to calibrate to (the joints moving through their range)");
+  sub->add_option("-o,--output", o->out, "JSON file to write: the calibrated skeleton and the calibration report (never the input)");
+  sub->add_option("--template", o->template_name,
+                  "Built-in template (" + template_names() + ") or a template file (JSON); default: the built-in one "
+                  "whose markers the take has");
+  sub->add_option("--write-template", o->write_template, "Write the template as an editable JSON file (no calibration needed)");
+  sub->add_option("--reference-frame", o->reference_frame,
+                  "The frame (the file's numbering) of the reference pose (default: the earliest seeing the most markers)")
+      ->check(whole_number("", 0));
+  sub->callback([o] { run_skeleton(*o); });
+}
+
+void add_bvh(CLI::App& app) {
+  auto o = std::make_shared<bvh_args>();
+  auto* sub = app.add_subcommand("bvh", "Calibrate (or read a calibrated skeleton), solve inverse kinematics over every frame "
+                                        "and write the motion as BVH (Blender, MotionBuilder)");
+  sub->add_option("IN", o->in, "C3D take to convert")->required();
+  sub->add_option("-o,--output", o->out, "BVH file to write (never the input)")->required();
+  auto* tmpl = sub->add_option("--template", o->template_name,
+                               "Built-in template or template file (JSON) to calibrate with; default: the built-in one whose markers "
+                               "the take has");
+  sub->add_option("--skeleton", o->skeleton, "A skeleton gapless skeleton wrote (JSON): use it instead of calibrating")->excludes(tmpl);
+  sub->add_option("--units", o->units, "Units of the file: mm (import into Blender at scale 0.001), cm (MotionBuilder), m")
+      ->check(CLI::IsMember({"mm", "cm", "m"}))
+      ->capture_default_str();
+  sub->add_option("--print-joints", o->print_joints,
+                  "Print the world position of every joint at these frames (the file's numbering), comma-separated");
+  sub->callback([o] { run_bvh(*o); });
 }
 
 } // namespace
@@ -354,6 +400,8 @@ int main(int argc, char** argv) {
   gapless::cli::add_demo(app);
   gapless::cli::add_plot(app);
   gapless::cli::add_view(app);
+  gapless::cli::add_skeleton(app);
+  gapless::cli::add_bvh(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ValidationError& e) {

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // gapless view IN.c3d [IN2.c3d] -o OUT.html [--labels A,B] [--annotations SPLICE.json]
 //              [--links A-B,C-D] [--trail SECONDS] [--title T] [--vertical auto|x|y|z]
+//              [--skeleton NAME|TEMPLATE.json|SKELETON.json]
 // — one self-contained HTML page that plays the takes side by side as stick figures (at 100,
-// 50 or 25 % speed), with the transitions of a spliced sentence marked on the timeline.
+// 50 or 25 % speed), with the transitions of a spliced sentence marked on the timeline, and
+// the skeleton's bones beside the markers when one is given.
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -30,6 +32,7 @@
 #include "json_text.hpp"
 #include "segment.hpp"
 #include "view.hpp"
+#include "view_bones.hpp"
 #include "methods.hpp"
 #include "view/player_html.hpp" // generated from examples/view/player.html
 
@@ -60,6 +63,7 @@ struct take {
   std::set<marker_pair> links;      ///< into `shown`
   std::vector<index_type> trail;    ///< into `shown`
   std::size_t model_outputs = 0;
+  std::optional<bone_tracks> bones; ///< --skeleton
 };
 
 take load_take(const std::string& file) {
@@ -192,27 +196,42 @@ void append_tenths(std::string& out, double mm) {
   if (tenths % 10 != 0) out += '.', out += static_cast<char>('0' + tenths % 10);
 }
 
-/// Frame-major x, y, z of every shown marker, 0.1 mm, null in gaps (and for values beyond
-/// 1000 km, which no recording means and which would not round to an integer type).
-std::string positions_json(const take& t) {
-  const auto& c = t.rec.points;
+/// Frame-major x, y, z of `count` points per frame over `frames` frames, `at(frame, point)`
+/// giving each point, in 0.1 mm, null in gaps (and for values beyond 1000 km, which no
+/// recording means and which would not round to an integer type).
+template <class At>
+std::string track_json(index_type frames, std::size_t count, At at) {
   std::string out;
-  out.reserve(static_cast<std::size_t>(c.frames()) * t.shown.size() * 21 + 2);
+  out.reserve(static_cast<std::size_t>(frames) * count * 21 + 2);
   out += '[';
   bool first = true;
-  for (index_type r = 0; r < c.frames(); ++r)
-    for (index_type m : t.shown) {
-      const auto p = c.position(r, m);
+  for (index_type r = 0; r < frames; ++r)
+    for (std::size_t m = 0; m < count; ++m) {
+      const Eigen::Vector3d p = at(r, m);
       const bool gap = !p.allFinite() || p.cwiseAbs().maxCoeff() > 1e9;
       for (int a = 0; a < 3; ++a) {
         if (!first) out += ',';
         first = false;
         if (gap) out += "null";
-        else append_tenths(out, double(p(a)));
+        else append_tenths(out, p(a));
       }
     }
   out += ']';
   return out;
+}
+
+/// Every shown marker of `t` (track_json).
+std::string positions_json(const take& t) {
+  const auto& c = t.rec.points;
+  return track_json(c.frames(), t.shown.size(), [&](index_type r, std::size_t m) { return Eigen::Vector3d(c.position(r, t.shown[m])); });
+}
+
+/// The joints of `b` (track_json).
+std::string joints_json(const bone_tracks& b, index_type frames) {
+  const std::size_t joints = b.joints.size();
+  return track_json(frames, joints, [&](index_type r, std::size_t j) {
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(b.positions.data() + (static_cast<std::size_t>(r) * joints + j) * 3));
+  });
 }
 
 std::string dump(const nlohmann::json& j) { return json_text(j, -1, true); }
@@ -236,7 +255,14 @@ std::string data_json(const std::vector<take>& takes, const std::vector<part>& p
     out += std::string(i ? "," : "") + "{\"label\":" + dump(t.label) +
            ",\"first_frame\":" + std::to_string(t.rec.points.first_frame()) +
            ",\"frames\":" + std::to_string(t.rec.points.frames()) + ",\"names\":" + dump(t.names) +
-           ",\"links\":" + dump(links) + ",\"trail\":" + dump(t.trail) + ",\"positions\":" + positions_json(t) + "}";
+           ",\"links\":" + dump(links) + ",\"trail\":" + dump(t.trail) + ",\"positions\":" + positions_json(t);
+    if (t.bones) {
+      nlohmann::json bones = nlohmann::json::array();
+      for (const auto& [a, b] : t.bones->bones) bones.push_back({a, b});
+      out += ",\"skeleton\":{\"name\":" + dump(t.bones->skeleton) + ",\"joints\":" + dump(t.bones->joints) + ",\"bones\":" + dump(bones) +
+             ",\"positions\":" + joints_json(*t.bones, t.rec.points.frames()) + "}";
+    }
+    out += "}";
   }
   out += "]}";
   std::string safe;
@@ -289,6 +315,8 @@ void write_view(const view_request& r, std::ostream& log) {
     default_title += (i ? " vs " : "") + takes[i].label;
   }
   add_user_links(takes, r.links);
+  if (!r.skeleton.empty())
+    for (auto& t : takes) t.bones = track_bones(r.skeleton, t.rec.points, t.file);
   const auto parts = r.annotations.empty() ? std::vector<part>{} : read_annotations(r.annotations, takes[0]);
   const markers::vertical_choice up =
       r.vertical == "auto" ? detect_vertical(takes[0]) : markers::vertical_choice{axis_named(r.vertical), "--vertical"};
@@ -313,6 +341,10 @@ void write_view(const view_request& r, std::ostream& log) {
     for (index_type m : t.trail) log << ' ' << t.names[std::size_t(m)];
     if (t.model_outputs) log << " (" << t.model_outputs << " model outputs left out)";
     log << '\n';
+    if (t.bones)
+      log << "    skeleton " << t.bones->skeleton << " (" << t.bones->source << "): " << t.bones->joints.size() << " joints, "
+          << t.bones->bones.size() << " bones, marker residual " << std::fixed << std::setprecision(1) << t.bones->median_rms_mm
+          << " mm RMS per frame (median)\n" << std::defaultfloat;
   }
   if (!parts.empty())
     log << "  " << parts.size() << " parts from " << r.annotations << ", "

@@ -75,6 +75,30 @@ for pair in ['LFHD-RFHD', 'BHD-C7', 'C7-T10', 'CLAV-STRN', 'LELB-LSHO', 'LELB-LW
              'LTHM1-LTHM2', 'LTHM2-LTHM3', 'RPNK1-RPNK3', 'RHAND-RIDX1']:
     assert tuple(pair.split('-')) in links, pair
 PY"
+check "--skeleton draws the calibrated thesis-41 skeleton's bones beside the signer's markers" bash -c \
+  "'$gapless' view '$work/synth/cat.c3d' --skeleton thesis-41 -o '$work/bones.html' | grep -q 'skeleton thesis-41 (template thesis-41 calibrated to cat.c3d): 19 joints, 18 bones' &&
+   python3 - '$work/bones.html' <<'PY'
+import json, math, re, sys
+page = open(sys.argv[1]).read()
+t = json.loads(re.search(r'id=\"gapless-data\">(.*?)</script>', page, re.S).group(1))['takes'][0]
+s = t['skeleton']
+joints, frames = s['joints'], t['frames']
+assert s['name'] == 'thesis-41' and len(joints) == 19 and len(s['bones']) == 18, (s['name'], len(joints))
+assert len(s['positions']) == 3 * len(joints) * frames
+# The hand joint (the wrist) lies between the two wrist markers wherever both are seen.
+m, n, j = t['names'].index('RWRA'), t['names'].index('RWRB'), joints.index('RightHand')
+checked = 0
+for f in range(frames):
+    a = t['positions'][3 * (f * len(t['names']) + m):][:3]
+    b = t['positions'][3 * (f * len(t['names']) + n):][:3]
+    w = s['positions'][3 * (f * len(joints) + j):][:3]
+    if None in a or None in b or None in w: continue
+    assert math.dist(w, [(x + y) / 2 for x, y in zip(a, b)]) < 5, (f, w, a, b)
+    checked += 1
+assert checked > frames / 2, checked
+PY"
+fails_with "--skeleton with a template the take does not fit names its missing markers" "the take has no marker" \
+  "$gapless" view "$work/raw.c3d" --skeleton plug-in-gait -o "$work/x.html"
 fails_with "two takes at different rates name both" "raw.c3d is at 100 Hz and .*fast.c3d at 120 Hz" \
   "$gapless" view "$work/raw.c3d" "$work/fast.c3d" -o "$work/x.html"
 fails_with "an unknown link marker is named" 'no marker NOPE in' \

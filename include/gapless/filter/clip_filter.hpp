@@ -8,15 +8,14 @@
 
 #include <algorithm>
 #include <concepts>
-#include <exception>
 #include <map>
 #include <span>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/detail/threads.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/core/gaps.hpp"
 #include "gapless/core/result.hpp"
@@ -120,68 +119,54 @@ filter_result<Real> filter_valid_runs(const clip<Real>& in, std::string name, in
   std::vector<detail::marker_runs> runs(static_cast<std::size_t>(in.markers()));
   std::vector<std::vector<replaced_sample>> replaced(static_cast<std::size_t>(thread_count));
   std::vector<index_type> filtered_runs(static_cast<std::size_t>(thread_count), 0);
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(thread_count));
   // Markers are dealt to threads in contiguous blocks; each thread groups its runs by rows.
-  const auto work = [&](index_type part) {
-    try {
-      const index_type first = in.markers() * part / thread_count, last = in.markers() * (part + 1) / thread_count;
-      for (index_type m = first; m < last; ++m) {
-        auto& r = runs[static_cast<std::size_t>(m)];
-        if (in.is_position(m) || options.model_outputs)
-          r = detail::valid_runs(find_gaps(in, m), in.frames(), minimum_length);
-        index_type row = 0; // copy what no filter writes: the rows between kept runs
-        const auto copy_until = [&](index_type end) {
-          if (end > row) out.data().block(row, 3 * m, end - row, 3) = in.data().block(row, 3 * m, end - row, 3);
-        };
-        for (const auto& [b, e] : r.kept) {
-          copy_until(b);
-          row = e;
-        }
-        copy_until(in.frames());
-      }
-      struct lane {
-        index_type marker;
-        int axis;
+  gapless::detail::run_parts(thread_count, [&](index_type part) {
+    const index_type first = in.markers() * part / thread_count, last = in.markers() * (part + 1) / thread_count;
+    for (index_type m = first; m < last; ++m) {
+      auto& r = runs[static_cast<std::size_t>(m)];
+      if (in.is_position(m) || options.model_outputs)
+        r = detail::valid_runs(find_gaps(in, m), in.frames(), minimum_length);
+      index_type row = 0; // copy what no filter writes: the rows between kept runs
+      const auto copy_until = [&](index_type end) {
+        if (end > row) out.data().block(row, 3 * m, end - row, 3) = in.data().block(row, 3 * m, end - row, 3);
       };
-      std::map<std::pair<index_type, index_type>, std::vector<lane>> groups;
-      for (index_type m = first; m < last; ++m)
-        for (const auto& run : runs[static_cast<std::size_t>(m)].kept) {
-          auto& g = groups[run];
-          for (int a = 0; a < 3; ++a) g.push_back({m, a});
-          ++filtered_runs[static_cast<std::size_t>(part)];
-        }
-      std::vector<std::span<const Real>> inputs;
-      std::vector<std::span<Real>> outputs;
-      std::vector<std::vector<index_type>> changed;
-      for (const auto& [rows, lanes] : groups) {
-        inputs.clear();
-        outputs.clear();
-        const auto offset = static_cast<std::size_t>(rows.first), length = static_cast<std::size_t>(rows.second - rows.first);
-        for (const lane& l : lanes) {
-          inputs.push_back(in.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
-          outputs.push_back(out.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
-        }
-        changed.assign(lanes.size(), {});
-        run_filter(std::span<const std::span<const Real>>(inputs), std::span<const std::span<Real>>(outputs),
-                   std::span<std::vector<index_type>>(changed));
-        for (std::size_t c = 0; c < lanes.size(); ++c)
-          for (const index_type i : changed[c])
-            replaced[static_cast<std::size_t>(part)].push_back(
-                {in.marker_name(lanes[c].marker), lanes[c].marker, rows.first + i, static_cast<axis>(lanes[c].axis)});
+      for (const auto& [b, e] : r.kept) {
+        copy_until(b);
+        row = e;
       }
-    } catch (...) {
-      errors[static_cast<std::size_t>(part)] = std::current_exception();
+      copy_until(in.frames());
     }
-  };
-  if (thread_count == 1) {
-    work(0);
-  } else {
-    std::vector<std::jthread> pool;
-    for (index_type part = 1; part < thread_count; ++part) pool.emplace_back(work, part);
-    work(0);
-  } // the jthreads join here
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    struct lane {
+      index_type marker;
+      int axis;
+    };
+    std::map<std::pair<index_type, index_type>, std::vector<lane>> groups;
+    for (index_type m = first; m < last; ++m)
+      for (const auto& run : runs[static_cast<std::size_t>(m)].kept) {
+        auto& g = groups[run];
+        for (int a = 0; a < 3; ++a) g.push_back({m, a});
+        ++filtered_runs[static_cast<std::size_t>(part)];
+      }
+    std::vector<std::span<const Real>> inputs;
+    std::vector<std::span<Real>> outputs;
+    std::vector<std::vector<index_type>> changed;
+    for (const auto& [rows, lanes] : groups) {
+      inputs.clear();
+      outputs.clear();
+      const auto offset = static_cast<std::size_t>(rows.first), length = static_cast<std::size_t>(rows.second - rows.first);
+      for (const lane& l : lanes) {
+        inputs.push_back(in.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
+        outputs.push_back(out.channel_span(l.marker, static_cast<axis>(l.axis)).subspan(offset, length));
+      }
+      changed.assign(lanes.size(), {});
+      run_filter(std::span<const std::span<const Real>>(inputs), std::span<const std::span<Real>>(outputs),
+                 std::span<std::vector<index_type>>(changed));
+      for (std::size_t c = 0; c < lanes.size(); ++c)
+        for (const index_type i : changed[c])
+          replaced[static_cast<std::size_t>(part)].push_back(
+              {in.marker_name(lanes[c].marker), lanes[c].marker, rows.first + i, static_cast<axis>(lanes[c].axis)});
+    }
+  });
 
   // Reports in marker order.
   for (index_type m = 0; m < in.markers(); ++m)

@@ -183,7 +183,8 @@ calibration<Real> calibrate(const skeleton_template& t, const clip<Real>& take, 
     }
     expects(missing.empty(), [&] {
       return "calibrate: the take has no marker " + detail::joined(missing, ", ") + " of template '" + t.name +
-             "'; choose a template for this marker set, or write one (docs/design/skeleton_templates.md)";
+             "'; choose a template for this marker set, or write one (gapless skeleton --write-template FILE.json writes a "
+             "built-in one to edit; docs/design/skeleton_templates.md)";
     });
   }
   const auto frames = take.frames();

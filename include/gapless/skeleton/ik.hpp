@@ -16,14 +16,13 @@
 #include <atomic>
 #include <cmath>
 #include <concepts>
-#include <exception>
 #include <limits>
 #include <span>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/detail/threads.hpp"
 #include "gapless/core/error.hpp"
 #include "gapless/geometry/rigid.hpp"
 #include "gapless/markers/names.hpp"
@@ -538,49 +537,37 @@ motion<Real> solve_motion(const body<Real>& b, const clip<Real>& take, const ik_
   std::atomic<index_type> next{0};
   std::atomic<index_type> iterations{0};
   const index_type workers = std::clamp<index_type>(index_type(options.threads), 1, std::max<index_type>(chunks, 1));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
-  const auto work = [&](index_type worker) {
-    try {
-      ik_solver<Real> solver(b, options);
-      Eigen::Matrix<Real, 3, Eigen::Dynamic> targets;
-      std::vector<Real> residual(b.markers.size()), other(b.markers.size());
-      pose<Real> current;
-      index_type count = 0;
-      for (index_type chunk; (chunk = next++) < chunks;) {
-        bool have_previous = false;
-        for (index_type r = chunk * ik_chunk_rows; r < std::min(frames, (chunk + 1) * ik_chunk_rows); ++r) {
-          marker_targets(take, out.columns, r, targets);
-          if (!have_previous) current = solver.initial_pose(targets);
-          Real rms = solver.solve(targets, current, residual);
+  gapless::detail::run_parts(workers, [&](index_type) {
+    ik_solver<Real> solver(b, options);
+    Eigen::Matrix<Real, 3, Eigen::Dynamic> targets;
+    std::vector<Real> residual(b.markers.size()), other(b.markers.size());
+    pose<Real> current;
+    index_type count = 0;
+    for (index_type chunk; (chunk = next++) < chunks;) {
+      bool have_previous = false;
+      for (index_type r = chunk * ik_chunk_rows; r < std::min(frames, (chunk + 1) * ik_chunk_rows); ++r) {
+        marker_targets(take, out.columns, r, targets);
+        if (!have_previous) current = solver.initial_pose(targets);
+        Real rms = solver.solve(targets, current, residual);
+        count += solver.iterations();
+        if (have_previous && std::isfinite(rms) && rms > Real(3 * options.scale_mm)) {
+          pose<Real> cold = solver.initial_pose(targets);
+          const Real cold_rms = solver.solve(targets, cold, other);
           count += solver.iterations();
-          if (have_previous && std::isfinite(rms) && rms > Real(3 * options.scale_mm)) {
-            pose<Real> cold = solver.initial_pose(targets);
-            const Real cold_rms = solver.solve(targets, cold, other);
-            count += solver.iterations();
-            if (cold_rms < rms) {
-              current = cold;
-              rms = cold_rms;
-              residual.swap(other);
-            }
+          if (cold_rms < rms) {
+            current = cold;
+            rms = cold_rms;
+            residual.swap(other);
           }
-          have_previous = std::isfinite(rms);
-          out.poses[static_cast<std::size_t>(r)] = current;
-          out.rms_mm[static_cast<std::size_t>(r)] = rms;
-          for (std::size_t m = 0; m < residual.size(); ++m) out.residual_mm(r, static_cast<Eigen::Index>(m)) = residual[m];
         }
+        have_previous = std::isfinite(rms);
+        out.poses[static_cast<std::size_t>(r)] = current;
+        out.rms_mm[static_cast<std::size_t>(r)] = rms;
+        for (std::size_t m = 0; m < residual.size(); ++m) out.residual_mm(r, static_cast<Eigen::Index>(m)) = residual[m];
       }
-      iterations += count;
-    } catch (...) {
-      errors[static_cast<std::size_t>(worker)] = std::current_exception();
     }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (index_type w = 1; w < workers; ++w) pool.emplace_back(work, w);
-    work(0);
-  } // the jthreads join here
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    iterations += count;
+  });
   out.iterations = iterations;
   interpolate_undecided(b, out);
   return out;
