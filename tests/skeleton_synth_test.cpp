@@ -197,20 +197,28 @@ TEST_CASE("optional markers ride on their segment when the take sees them and ar
                        doctest::Contains("marker RBAK of template 'thesis-41' is in the take but never seen"), gapless::invalid_argument);
 }
 
-TEST_CASE("solve_motion on two threads gives the one-thread result, chunk for chunk") {
+// The second thread's block starts cold in the middle of the take. The markers come out the
+// same; the rotations of a marker-less forearm and the hand below it may not: its twist and the
+// hand's turn compensate (measured here: the cold start turns both 180 degrees at the block's
+// first frame), so joint angles from more than one thread need that caveat (ik.hpp).
+TEST_CASE("solve_motion on two threads fits the markers as one thread does where the second block starts mid-take") {
   const auto& r = clean_result();
   auto take = gapless::synth::perform({"mother", "pretty"}, 3).truth;
   const auto once = take;
-  while (take.frames() <= 2 * sk::ik_chunk_rows) take.append_frames(once); // three chunks at least
+  take.append_frames(once);
+  take.append_frames(once); // three copies: the second block starts inside the second copy
   sk::ik_options one, two;
   two.threads = 2;
   const auto a = sk::solve_motion(r.calibration.skeleton, take, one), b = sk::solve_motion(r.calibration.skeleton, take, two);
   REQUIRE(a.poses.size() == b.poses.size());
-  bool same = a.iterations == b.iterations && a.residual_mm.cwiseEqual(b.residual_mm).all();
-  for (std::size_t f = 0; f < a.poses.size() && same; ++f) {
-    same = a.poses[f].root_position == b.poses[f].root_position;
-    for (std::size_t j = 0; j < a.poses[f].rotations.size() && same; ++j) same = a.poses[f].rotations[j].coeffs() == b.poses[f].rotations[j].coeffs();
-  }
+  double worst_mm = 0;
+  for (gapless::index_type f = 0; f < a.residual_mm.rows(); ++f)
+    for (gapless::index_type m = 0; m < a.residual_mm.cols(); ++m) worst_mm = std::max(worst_mm, std::abs(a.residual_mm(f, m) - b.residual_mm(f, m)));
+  MESSAGE("one vs two threads: marker residuals within " << worst_mm << " mm");
+  CHECK(worst_mm < 0.2); // the residuals themselves are 0.26 mm RMS
+  // The first block is the one-thread solve, frame for frame.
+  const auto half = static_cast<std::size_t>((take.frames() + 1) / 2);
+  bool same = true;
+  for (std::size_t f = 0; f < half && same; ++f) same = a.poses[f].root_position == b.poses[f].root_position && a.rms_mm[f] == b.rms_mm[f];
   CHECK(same);
-  CHECK(a.rms_mm[static_cast<std::size_t>(sk::ik_chunk_rows)] < 1.0); // a cold start at a chunk's first row lands on the pose
 }

@@ -45,7 +45,7 @@ struct ik_options {
   /// twist of a segment without markers) then stays where the previous frame left it instead
   /// of following the noise.
   double damping = 1;
-  /// `solve_motion`: the solvers (threads) sharing the take's chunks of rows.
+  /// `solve_motion`: threads, each solving its own block of rows (1: one warm-started pass).
   unsigned threads = 1;
 };
 
@@ -509,17 +509,17 @@ void interpolate_undecided(const body<Real>& b, motion<Real>& m) {
   }
 }
 
-/// Rows solved in one run of warm starts: `solve_motion` starts cold at each multiple, so that
-/// its result does not depend on how many threads share the take.
-inline constexpr index_type ik_chunk_rows = 1000;
-
 /// Inverse kinematics of every frame of `take`: each frame starts from the one before (the
-/// first of every `ik_chunk_rows`, and any frame after one where nothing was seen, from
-/// `initial_pose`); a frame whose warm start ends more than three robust scales off is solved
-/// again from `initial_pose` and the better kept. A joint no seen marker decides over a run of
-/// frames is interpolated across it (`interpolate_undecided`). `options.threads` solvers share
-/// the chunks (the result is the same for any count). Throws when none of the body's markers is
-/// in the take.
+/// first, and any frame after one where nothing was seen, from `initial_pose`); a frame whose
+/// warm start ends more than three robust scales off is solved again from `initial_pose` and
+/// the better kept. A joint no seen marker decides over a run of frames is interpolated across
+/// it (`interpolate_undecided`). With `options.threads` > 1 the take is cut into that many
+/// blocks of rows, each solved by its own thread and started from `initial_pose` at its first
+/// row. The markers come out as from one thread, but where a cold start lands on another
+/// minimum the markers cannot tell apart (the thesis-41 forearm, which carries no marker, and
+/// the hand below it turned 180° each way), the joint angles differ through that block: for
+/// joint angles, use one thread (tests/skeleton_synth_test.cpp). Throws when none of the body's
+/// markers is in the take.
 template <std::floating_point Real>
 motion<Real> solve_motion(const body<Real>& b, const clip<Real>& take, const ik_options& options = {}) {
   motion<Real> out;
@@ -533,19 +533,18 @@ motion<Real> solve_motion(const body<Real>& b, const clip<Real>& take, const ik_
   out.poses.resize(static_cast<std::size_t>(frames));
   out.residual_mm.resize(frames, b.marker_count());
   out.rms_mm.resize(static_cast<std::size_t>(frames));
-  const index_type chunks = (frames + ik_chunk_rows - 1) / ik_chunk_rows;
-  std::atomic<index_type> next{0};
+  const index_type workers = std::clamp<index_type>(index_type(options.threads), 1, std::max<index_type>(frames, 1));
+  const index_type block = (frames + workers - 1) / workers;
   std::atomic<index_type> iterations{0};
-  const index_type workers = std::clamp<index_type>(index_type(options.threads), 1, std::max<index_type>(chunks, 1));
-  gapless::detail::run_parts(workers, [&](index_type) {
+  gapless::detail::run_parts(workers, [&](index_type worker) {
     ik_solver<Real> solver(b, options);
     Eigen::Matrix<Real, 3, Eigen::Dynamic> targets;
     std::vector<Real> residual(b.markers.size()), other(b.markers.size());
     pose<Real> current;
     index_type count = 0;
-    for (index_type chunk; (chunk = next++) < chunks;) {
+    {
       bool have_previous = false;
-      for (index_type r = chunk * ik_chunk_rows; r < std::min(frames, (chunk + 1) * ik_chunk_rows); ++r) {
+      for (index_type r = worker * block; r < std::min(frames, (worker + 1) * block); ++r) {
         marker_targets(take, out.columns, r, targets);
         if (!have_previous) current = solver.initial_pose(targets);
         Real rms = solver.solve(targets, current, residual);
