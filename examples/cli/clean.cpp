@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // gapless clean IN.c3d OUT.c3d [--config FILE.json] [--print-config]
-// relabel → fill → despike → low-pass → virtual markers → floor and heading, one report per
-// stage. The JSON config names every option; `--print-config` prints the defaults.
+// relabel → (with a skeleton template: calibrate, relabel by the body) → fill → despike →
+// low-pass → virtual markers → floor and heading, one report per stage. The JSON config names
+// every option; `--print-config` prints the defaults.
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -17,6 +18,7 @@
 #include <gapless/filter.hpp>
 #include <gapless/geometry.hpp>
 #include <gapless/markers/relabel.hpp>
+#include <gapless/skeleton/labels.hpp>
 
 #include "checks.hpp"
 #include "clean.hpp"
@@ -25,6 +27,7 @@
 #include "filters.hpp"
 #include "json_text.hpp"
 #include "methods.hpp"
+#include "skeleton_solve.hpp"
 
 namespace gapless::cli {
 
@@ -35,6 +38,7 @@ json default_clean_config() {
   return json::parse(R"({
   "relabel": {"enabled": true, "max_pair_distance_mm": 600, "swap_ratio": 0.2, "min_jump_mm": 8,
               "noise_factor": 5, "duplicate_mm": 4, "duplicate_fraction": 0.15},
+  "skeleton": {"template": "", "relabel": true, "fill": true},
   "fill": {"enabled": true, "method": "auto", "donors": [], "max_gap_frames": 200, "edges": "leave",
            "min_valid_samples": 2},
   "despike": {"enabled": true, "method": "local-cubic", "half_window": 5, "sigmas": 3},
@@ -89,6 +93,17 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
   log << "input: " << c.markers() << " markers, " << c.frames() << " frames at " << c.rate() << " Hz; "
        << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
 
+  // A relabelling stage's changes, one line each, and its clip taken over.
+  const auto relabelled = [&](const char* stage, markers::relabel_result<double> result) {
+    log << stage << ' ' << result.report.changes.size() << " changes\n";
+    for (const auto& ch : result.report.changes)
+      log << "  " << (ch.what == markers::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
+          << (ch.what == markers::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
+          << (ch.what == markers::label_change::kind::swap ? "" : ")") << " frames " << c.frame_number(ch.begin) << "-"
+          << c.frame_number(ch.end - 1) << '\n';
+    changed.note(c, result.clip);
+    c = std::move(result.clip);
+  };
   if (const auto& r = config["relabel"]; get<bool>(r, "enabled", "relabel")) {
     const markers::relabel_options o{.max_pair_distance_mm = get<double>(r, "max_pair_distance_mm", "relabel"),
                                      .swap_ratio = get<double>(r, "swap_ratio", "relabel"),
@@ -96,15 +111,25 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
                                      .noise_factor = get<double>(r, "noise_factor", "relabel"),
                                      .duplicate_fraction = get<double>(r, "duplicate_fraction", "relabel"),
                                      .duplicate_mm = get<double>(r, "duplicate_mm", "relabel")};
-    auto result = markers::repair_labels(c, o);
-    log << "[relabel] " << result.report.changes.size() << " changes\n";
-    for (const auto& ch : result.report.changes)
-      log << "  " << (ch.what == markers::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
-                << (ch.what == markers::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
-                << (ch.what == markers::label_change::kind::swap ? "" : ")") << " frames " << c.frame_number(ch.begin) << "-"
-                << c.frame_number(ch.end - 1) << '\n';
-    changed.note(c, result.clip);
-    c = std::move(result.clip);
+    relabelled("[relabel]", markers::repair_labels(c, o));
+  }
+  // The skeleton: calibrated to the take as relabelled so far; it decides the swaps hidden in
+  // gaps (skeleton::repair_labels) and knows the bones every fill must keep.
+  std::optional<skeleton::body<double>> body;
+  const auto& sk = config["skeleton"];
+  if (const auto name = get<std::string>(sk, "template", "skeleton"); !name.empty()) {
+    const auto t = [&] {
+      try {
+        return choose_template(name, &c, "the take");
+      } catch (const usage_error& e) {
+        throw usage_error(std::string("config: \"skeleton.template\": ") + e.what());
+      }
+    }();
+    auto calibration = calibrate_take(t, c, -1);
+    log << "[skeleton] " << t.name << " calibrated: " << calibration.skeleton.joints.size() << " joints, marker RMS "
+        << std::fixed << std::setprecision(2) << calibration.rms_mm << " mm" << std::defaultfloat << std::setprecision(6) << '\n';
+    body = std::move(calibration.skeleton);
+    if (get<bool>(sk, "relabel", "skeleton")) relabelled("[relabel by skeleton]", skeleton::repair_labels(*body, c));
   }
   if (const auto& f = config["fill"]; get<bool>(f, "enabled", "fill")) {
     const auto edges = get<std::string>(f, "edges", "fill");
@@ -112,7 +137,10 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     const fill::fill_options o{.max_gap_frames = get<index_type>(f, "max_gap_frames", "fill"),
                                .edges = edge_names.at(edges),
                                .min_valid_samples = get<index_type>(f, "min_valid_samples", "fill")};
-    auto result = fill_named(get<std::string>(f, "method", "fill"), get<std::vector<std::string>>(f, "donors", "fill"), c, o);
+    const auto method = get<std::string>(f, "method", "fill");
+    const auto donors = get<std::vector<std::string>>(f, "donors", "fill");
+    auto result = body && get<bool>(sk, "fill", "skeleton") ? fill_with_skeleton(method, donors, *body, c, o)
+                                                            : fill_named(method, donors, c, o);
     log << "[fill] ";
     print_fill_report(log, c, result.report, false);
     changed.note(c, result.clip);

@@ -42,6 +42,7 @@ void run_convert(const convert_args& o);
 
 struct fill_args {
   std::string in, out, method = "spline", edges = "leave", donors, markers;
+  std::string template_name; ///< --template: calibrated to the take, the kinematic fill's skeleton
   index_type max_gap = 200; // as gapless clean; see docs/howto/fill.md for Nexus's and QTM's
   index_type min_valid = 2;
   bool list = false, keep_implausible = false;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// gapless fill --method M [--donors A,B,C] [--markers A,B] [--max-gap FRAMES]
+// gapless fill --method M [--donors A,B,C] [--markers A,B] [--max-gap FRAMES] [--template NAME|FILE]
 //              [--edges leave|hold|extrapolate] [--min-valid N] [--list] IN.c3d OUT.c3d
 #include <iostream>
 #include <map>
@@ -11,6 +11,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "methods.hpp"
+#include "skeleton_solve.hpp"
 
 namespace gapless::cli {
 
@@ -25,7 +26,17 @@ void run_fill(const fill_args& o) {
                                    .markers = resolve_markers(rec.points, split_names(o.markers), "--markers", o.in),
                                    .plausibility = {.keep_implausible = o.keep_implausible}};
   const auto before = report_gaps(rec.points);
-  auto result = fill_named(o.method, donors, rec.points, options);
+  if (o.method == "kinematic" && o.template_name.empty())
+    throw usage_error("--method kinematic needs --template NAME|FILE (the skeleton it fills from)");
+  fill::fill_result<double> result;
+  if (o.template_name.empty()) {
+    result = fill_named(o.method, donors, rec.points, options);
+  } else {
+    const auto t = choose_template(o.template_name, &rec.points, o.in);
+    const auto calibration = calibrate_take(t, rec.points, -1);
+    std::cout << "skeleton: " << t.name << " calibrated to the take, marker RMS " << calibration.rms_mm << " mm\n";
+    result = fill_with_skeleton(o.method, donors, calibration.skeleton, rec.points, options);
+  }
   std::cout << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
   print_fill_report(std::cout, rec.points, result.report, o.list);
   changed_samples changed(rec.points);

@@ -105,13 +105,16 @@ void add_fill(CLI::App& app) {
   auto* sub = app.add_subcommand("fill", "Fill marker gaps: channel by channel with a 1-D interpolant, or from other markers");
   sub->add_option("--method", o->method,
                   "Interpolant (linear, pchip, spline, natural-spline, akima, makima, catmull-rom, quintic) or "
-                  "multi-marker method (pattern, rigid, pca, affine, auto)")
+                  "multi-marker method (pattern, rigid, pca, affine, auto, kinematic)")
       ->check(CLI::IsMember({"linear", "pchip", "spline", "natural-spline", "akima", "makima", "catmull-rom", "quintic",
-                             "pattern", "rigid", "pca", "affine", "auto"}))
+                             "pattern", "rigid", "pca", "affine", "auto", "kinematic"}))
       ->capture_default_str();
   sub->add_option("--donors", o->donors, "Donor markers: one for pattern, three or more for rigid, two or more for affine (default: chosen per gap)");
   sub->add_option("--markers", o->markers, "Fill only these markers, comma-separated (default: all)");
   sub->add_flag("--list", o->list, "List every gap filled and what filled it");
+  sub->add_option("--template", o->template_name,
+                  "Skeleton template (built-in name or JSON file), calibrated to the take: every fill is checked against its bone "
+                  "lengths; --method auto adds the kinematic fill as a candidate, --method kinematic uses it alone");
   sub->add_option("--max-gap", o->max_gap, "Longest gap to fill, in frames (longer gaps stay and are reported)")
       ->check(whole_number("frames", 0))
       ->capture_default_str();

@@ -4,6 +4,7 @@
 #include "methods.hpp"
 
 #include <gapless/fill.hpp>
+#include <gapless/fill/kinematic.hpp>
 #include <gapless/interp.hpp>
 
 namespace gapless::cli {
@@ -28,6 +29,17 @@ fill::fill_result<double> fill_named(const std::string& name, const std::vector<
   if (name == "catmull-rom") return run(channelwise<catmull_rom<double>>{});
   if (name == "quintic") return run(channelwise<quintic_spline<double>>{});
   throw usage_error("unknown fill method \"" + name + "\"");
+}
+
+fill::fill_result<double> fill_with_skeleton(const std::string& name, const std::vector<std::string>& donors,
+                                             const skeleton::body<double>& body, const clip<double>& c,
+                                             const fill::fill_options& options) {
+  const fill::kinematic<double> kinematic{body};
+  auto result = name == "kinematic" ? fill::fill_gaps(c, kinematic, options)
+                : name == "auto"    ? fill::fill_gaps(c, fill::automatic{}.with(kinematic), options)
+                                    : fill_named(name, donors, c, options);
+  fill::check_against_body(body, c, result, {.keep_implausible = options.plausibility.keep_implausible});
+  return result;
 }
 
 } // namespace gapless::cli

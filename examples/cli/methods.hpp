@@ -12,6 +12,7 @@
 #include <gapless/fill/channelwise.hpp>
 #include <gapless/fill/report.hpp>
 #include <gapless/filter/filtfilt.hpp>
+#include <gapless/skeleton/skeleton.hpp>
 
 #include "cli.hpp"
 #include "common/split.hpp"
@@ -47,6 +48,14 @@ inline void check_donor_count(const std::string& name, const std::vector<std::st
 /// affine). Defined in methods.cpp, the one file of the tool that compiles the fill methods.
 fill::fill_result<double> fill_named(const std::string& name, const std::vector<std::string>& donors, const clip<double>& c,
                                      const fill::fill_options& options);
+
+/// Fills the gaps of `c` knowing the calibrated skeleton `body`: `name` "kinematic" is the
+/// kinematic fill alone, "auto" the automatic fill with the kinematic candidate, any other
+/// name as `fill_named`; then every fill is checked against the body's bone lengths
+/// (`fill::check_against_body`). Defined in methods.cpp.
+fill::fill_result<double> fill_with_skeleton(const std::string& name, const std::vector<std::string>& donors,
+                                             const skeleton::body<double>& body, const clip<double>& c,
+                                             const fill::fill_options& options);
 
 inline const std::map<std::string, fill::edge_policy> edge_names{
     {"leave", fill::edge_policy::leave}, {"hold", fill::edge_policy::hold}, {"extrapolate", fill::edge_policy::extrapolate}};

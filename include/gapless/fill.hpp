@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file
-/// gapless fill: gap filling of whole clips, channel by channel or across markers.
+/// gapless fill: gap filling of whole clips, channel by channel or across markers. The
+/// kinematic fill is included on its own (`gapless/fill/kinematic.hpp`): it brings the inverse
+/// kinematics of skeleton/ik.hpp, which a file that does not fill from a skeleton should not
+/// pay for in compile time.
 
 #include "gapless/fill/affine.hpp"
 #include "gapless/fill/auto.hpp"

@@ -38,6 +38,27 @@ fails_with "fill --donors with a channel-wise method is refused" '--donors appli
   "$gapless" fill --method spline --donors RFIN "$work/raw.c3d" "$work/nope.c3d"
 fails_with "fill --method rigid with two donors is refused" 'a rigid body needs at least 3' \
   "$gapless" fill --method rigid --donors RFIN,RWRA "$work/raw.c3d" "$work/nope.c3d"
+# --template: the skeleton calibrated to the take, its kinematic fill, every fill checked against it
+"$gapless" synth "$work/synth" >/dev/null || { echo "FAILED: gapless synth"; failed=$((failed + 1)); }
+check "fill --method auto --template thesis-41 calibrates, then fills every gap of the synthetic signer" bash -c \
+  "'$gapless' fill --method auto --template thesis-41 '$work/synth/cat.c3d' '$work/cat-kin.c3d' >'$work/kin.txt' &&
+   grep -q '^skeleton: thesis-41 calibrated to the take, marker RMS ' '$work/kin.txt' && grep -q '^after:  0 gaps' '$work/kin.txt'"
+check "fill --method kinematic fills what the seen markers decide and reports the rest with the noise gain" bash -c \
+  "'$gapless' fill --method kinematic --template thesis-41 --list '$work/synth/cat.c3d' '$work/cat-kin-only.c3d' >'$work/kin-only.txt' &&
+   grep -q '^  filled ' '$work/kin-only.txt' &&
+   grep '^  left' '$work/kin-only.txt' | grep -q 'do not decide where .* is on skeleton .thesis-41. (noise gain '"
+echo '{"skeleton": {"template": "thesis-41"}}' >"$work/skeleton-config.json"
+check "clean with skeleton.template calibrates, relabels by the body and fills every gap" bash -c \
+  "'$gapless' clean --config '$work/skeleton-config.json' '$work/synth/cat.c3d' '$work/cat-clean.c3d' >'$work/clean-sk.txt' &&
+   grep -q '^\[skeleton\] thesis-41 calibrated: 19 joints, marker RMS ' '$work/clean-sk.txt' &&
+   grep -q '^\[relabel by skeleton\] [0-9]* changes' '$work/clean-sk.txt' && grep -q '^output: 41 markers; 0 gaps' '$work/clean-sk.txt'"
+echo '{"skeleton": {"template": "no-such-template"}}' >"$work/skeleton-bad.json"
+fails_with "clean names the config key of an unknown skeleton template" 'config: "skeleton.template": --template "no-such-template" is neither' \
+  "$gapless" clean --config "$work/skeleton-bad.json" "$work/synth/cat.c3d" "$work/nope.c3d"
+fails_with "fill --method kinematic without --template is refused" '--method kinematic needs --template' \
+  "$gapless" fill --method kinematic "$work/synth/cat.c3d" "$work/nope.c3d"
+fails_with "fill --template on a take without the template's markers names what is missing" "the take has no marker C7" \
+  "$gapless" fill --method spline --template thesis-41 "$work/raw.c3d" "$work/nope.c3d"
 cat >"$work/clean.json" <<'JSON'
 {"virtual_markers": [{"name": "T10", "donors": ["CLAV"], "offset": [-100, 0, -300]}],
  "floor": {"enabled": true, "height_mm": -700}, "heading": {"enabled": true, "angle_deg": 30}}
@@ -47,7 +68,7 @@ check "clean runs every stage and reports each" bash -c \
    for stage in relabel fill despike lowpass virtual floor/heading; do grep -q \"^\[\$stage\]\" '$work/clean.txt' || exit 1; done &&
    '$gapless' info '$work/clean.c3d' | grep -q '^T10 '"
 check "clean --print-config prints JSON naming every stage" bash -c \
-  "'$gapless' clean --print-config | python3 -c 'import json,sys; d=json.load(sys.stdin); assert set(d)=={\"relabel\",\"fill\",\"despike\",\"lowpass\",\"virtual_markers\",\"floor\",\"heading\"}, d'"
+  "'$gapless' clean --print-config | python3 -c 'import json,sys; d=json.load(sys.stdin); assert set(d)=={\"relabel\",\"skeleton\",\"fill\",\"despike\",\"lowpass\",\"virtual_markers\",\"floor\",\"heading\"}, d'"
 echo '{"fill": {"methd": "auto"}}' >"$work/typo.json"
 fails_with "clean refuses an unknown config option" 'unknown option "fill.methd"' \
   "$gapless" clean --config "$work/typo.json" "$work/raw.c3d" "$work/typo.c3d"

@@ -63,7 +63,10 @@ struct near_quintic : interp::quintic_spline<Real> {
 /// (predicted.hpp) — pattern, rigid body, PCA, affine, a channel-wise method
 /// (`channelwise_of<F>` for any scalar, or `channelwise<F>` for one), or a method of your own.
 /// The order of the list breaks ties and, where no trial gap fits, is the order in which the
-/// candidates are tried. `automatic` is the default list; `automatic{}.with(mine{})` adds to it.
+/// candidates are tried. `automatic` is the default list; `automatic{}.with(mine{})` adds to it
+/// (`automatic{}.with(kinematic{calibration.skeleton})`: the kinematic fill, kinematic.hpp). A
+/// candidate that declares `reads_every_marker` sees every marker of the take, not only the
+/// `neighbours`, with the same trial cuts (`detail::reads_every_marker`).
 template <class... Candidates>
 struct automatic_of {
   /// Artificial gaps per real gap on which the candidates are scored.
@@ -113,6 +116,17 @@ template <class Method>
 inline constexpr bool own_channel_only = false;
 template <class F>
 inline constexpr bool own_channel_only<channelwise<F>> = true;
+
+/// Whether a method sees every marker of the take on the rows around the gap instead of the
+/// marker and its `neighbours` nearest: one that declares `static constexpr bool
+/// reads_every_marker = true` (the kinematic fill, whose skeleton needs the markers of the
+/// whole segment chain). It gets the same rows, the marker first, with the same cuts: the
+/// trial gaps of the marker and, over every trial, each marker missing during the real gap.
+template <class Method>
+inline constexpr bool reads_every_marker = false;
+template <class Method>
+  requires requires { requires Method::reads_every_marker; }
+inline constexpr bool reads_every_marker<Method> = true;
 
 /// Up to `count` windows [b, b + length) of rows where marker m is valid from b − 1 to
 /// b + length, inside [lo, hi), not touching `avoid` or each other, nearest to `avoid` first.
@@ -168,8 +182,19 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
       std::apply([](const auto&... m) { return std::array<std::string, count>{std::string(m.name)...}; }, methods);
   const auto own_channel =
       std::apply([](const auto&... m) { return std::array<bool, count>{own_channel_only<std::decay_t<decltype(m)>>...}; }, methods);
-  const auto predictors_over = [&](const clip<Real>& c, const fill_options& o) {
-    return std::apply([&](const auto&... m) { return std::make_tuple(predictor(c, m, o)...); }, methods);
+  const auto every_marker =
+      std::apply([](const auto&... m) { return std::array<bool, count>{reads_every_marker<std::decay_t<decltype(m)>>...}; }, methods);
+  constexpr bool any_every_marker = []<std::size_t... I>(std::index_sequence<I...>) {
+    return (reads_every_marker<std::tuple_element_t<I, methods_type>> || ...);
+  }(std::make_index_sequence<count>{});
+  // Each candidate's predictor over the local clip `near`, or over `every` (the same rows and
+  // cuts, every marker) when it reads every marker.
+  const auto predictors_over = [&](const clip<Real>& near, const clip<Real>& every, const fill_options& o) {
+    return std::apply(
+        [&](const auto&... m) {
+          return std::make_tuple(predictor(reads_every_marker<std::decay_t<decltype(m)>> ? every : near, m, o)...);
+        },
+        methods);
   };
   // Mean distances between markers over up to ~200 rows, for the neighbour lists.
   const index_type step = std::max<index_type>(1, raw.frames() / 200);
@@ -182,10 +207,19 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
     return names;
   };
   index_type cached_marker = -1;
-  std::vector<std::string> local_markers;
+  std::vector<std::string> local_markers, all_markers;
   return detail::fill_across_markers(
       raw, "auto", options, 1, [&](index_type m, const gap& g, const gap_rows& rows) -> std::optional<prediction<Real>> {
-        if (m != cached_marker) cached_marker = m, local_markers = neighbours_of(m);
+        if (m != cached_marker) {
+          cached_marker = m, local_markers = neighbours_of(m);
+          all_markers.clear();
+          if (any_every_marker) { // m and its neighbours first, then the others in the take's order
+            all_markers = local_markers;
+            for (index_type j = 0; j < raw.markers(); ++j)
+              if (std::find(local_markers.begin(), local_markers.end(), raw.marker_name(j)) == local_markers.end())
+                all_markers.push_back(raw.marker_name(j));
+          }
+        }
         const index_type context =
             std::clamp<index_type>(method.context_gaps * g.size(), method.min_context_rows, method.max_context_rows);
         const index_type lo = std::max<index_type>(0, g.begin - context), hi = std::min<index_type>(raw.frames(), g.end + context);
@@ -199,6 +233,21 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
         const auto windows = detail::validation_windows(local, 0, real, 0, local.frames(), method.validation_gaps);
         std::vector<bool> fair;
         for (const gap& w : windows) fair.push_back(detail::fair_trial(local, w, present));
+        // The same for the candidates that read every marker (none: `every` is `local`).
+        std::optional<clip<Real>> original_all, local_all;
+        std::vector<index_type> co_missing_all;
+        std::vector<bool> fair_all = fair;
+        if (any_every_marker) {
+          original_all = raw.sub_clip(lo, hi).select_markers(all_markers);
+          local_all = original_all;
+          std::vector<index_type> present_all;
+          for (index_type j = 1; j < local_all->markers(); ++j)
+            (detail::valid_over(*local_all, j, real_rows.lo, real_rows.hi) ? present_all : co_missing_all).push_back(j);
+          fair_all.clear();
+          for (const gap& w : windows) fair_all.push_back(detail::fair_trial(*local_all, w, present_all));
+        }
+        const clip<Real>& every_original = original_all ? *original_all : original;
+        clip<Real>& every_local = local_all ? *local_all : local;
         fill_options o = options;
         o.markers = {local.marker_name(0)}; // the one marker the candidates fill
         // Every candidate rebuilds each trial gap and is scored there: the ones that read only
@@ -216,7 +265,7 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
           const auto span = detail::prediction_rows(w, local.frames());
           const auto p = predict(0, w, span);
           if (!p || static_cast<index_type>(p->positions.size()) != span.size()) {
-            if (fair[t]) score[k] = std::numeric_limits<double>::infinity();
+            if ((every_marker[k] ? fair_all : fair)[t]) score[k] = std::numeric_limits<double>::infinity();
             return;
           }
           const auto values = detail::blended(local, 0, w, span, p->positions);
@@ -227,19 +276,24 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
           score[k] += error * error;
           ++scored[k];
         };
-        auto trials = predictors_over(local, o); // they read `local` as it is at each call
+        auto trials = predictors_over(local, every_local, o); // they read the clips as they are at each call
         for (std::size_t t = 0; t < windows.size(); ++t) {
           const gap& w = windows[t];
-          for (index_type r = w.begin; r < w.end; ++r) local.set_gap(r, 0);
+          for (index_type r = w.begin; r < w.end; ++r) local.set_gap(r, 0), every_local.set_gap(r, 0);
           for_each_candidate(trials, [&](std::size_t k, auto& predict) {
             if (own_channel[k]) score_on(k, predict, t);
           });
-          for (index_type r = w.begin; r < w.end; ++r) local.set_position(r, 0, original.position(r, 0));
+          for (index_type r = w.begin; r < w.end; ++r)
+            local.set_position(r, 0, original.position(r, 0)), every_local.set_position(r, 0, original.position(r, 0));
         }
         for (const gap& w : windows)
           for (index_type r = w.begin; r < w.end; ++r) {
             local.set_gap(r, 0);
             for (const index_type j : co_missing) local.set_gap(r, j);
+            if (local_all) {
+              local_all->set_gap(r, 0);
+              for (const index_type j : co_missing_all) local_all->set_gap(r, j);
+            }
           }
         for (std::size_t t = 0; t < windows.size(); ++t)
           for_each_candidate(trials, [&](std::size_t k, auto& predict) {
@@ -252,7 +306,7 @@ fill_result<Real> fill_automatic(const clip<Real>& raw, const automatic_of<Candi
         for (std::size_t k = 0; k < count; ++k)
           mse[k] = scored[k] > 0 ? score[k] / double(scored[k]) : std::numeric_limits<double>::infinity();
         std::array<std::optional<std::vector<point>>, count> fill{};
-        auto real_predictors = predictors_over(original, o);
+        auto real_predictors = predictors_over(original, every_original, o);
         const auto make = [&](std::size_t k) {
           for_each_candidate(real_predictors, [&](std::size_t j, auto& predict) {
             if (j != k) return;

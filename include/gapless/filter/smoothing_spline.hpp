@@ -586,15 +586,15 @@ private:
       return double(st.rss) / n - variance * (1.0 - 2.0 * trace / n);
     });
   }
-  static compute_type choose(system_type& s, std::size_t half_order, const given_degrees_of_freedom& c) {
-    const double n = double(s.size()), m = double(half_order), dof = c.degrees_of_freedom;
+  static compute_type choose(system_type& s, std::size_t order_m, const given_degrees_of_freedom& c) {
+    const double n = double(s.size()), m = double(order_m), dof = c.degrees_of_freedom;
     gapless::detail::expects(std::isfinite(dof) && dof >= m && dof <= n, [&] {
       return std::string(name) + ": given_degrees_of_freedom = " + detail::smoothing_number(dof) +
              "; expected a value in [" + detail::smoothing_number(m) + ", " + detail::smoothing_number(n) +
              "] (m and the number of weighted samples)";
     });
     if (dof == n) return compute_type(0);
-    return first_root(s, half_order, [n, dof](const auto& st) { return dof - (n - double(st.residual_dof)); });
+    return first_root(s, order_m, [n, dof](const auto& st) { return dof - (n - double(st.residual_dof)); });
   }
 
   std::vector<Real> t_, x_;

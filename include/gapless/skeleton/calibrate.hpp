@@ -384,7 +384,8 @@ calibration<Real> calibrate(const skeleton_template& t, const clip<Real>& take, 
         if (static_cast<index_type>(a.size()) < options.min_frames) {
           report.declined = "only " + std::to_string(a.size()) + " sampled rows place both segments";
         } else if (turned < options.min_motion_deg) {
-          report.declined = "the joint turns only " + std::to_string(long(std::lround(turned))) + " degrees";
+          const long degrees = std::lround(turned);
+          report.declined = "the joint turns only " + std::to_string(degrees) + (degrees == 1 ? " degree" : " degrees");
         } else {
           if (kind == joint_kind::hinge) use_axis("SARA", sara<Real>(a, b));
           else use_centre("SCoRE", score<Real>(a, b));

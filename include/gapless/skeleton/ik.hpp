@@ -140,6 +140,9 @@ public:
     weights_.setZero(m);
     trial_.rotations.resize(body_.joints.size());
     frames_.resize(body_.joints.size());
+    // Eigen's LDLT leaves its status uninitialised until the first compute, and copying or
+    // moving a solver would read it (UBSan): factor the identity once here, which also sizes it.
+    ldlt_.compute(Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic>::Identity(freedom_, freedom_));
   }
 
   const body<Real>& skeleton() const { return body_; }
