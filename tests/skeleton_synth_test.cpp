@@ -13,11 +13,13 @@
 #include "synth/takes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 
 namespace sk = gapless::skeleton;
 using gapless::index_type;
@@ -105,44 +107,39 @@ void print(const sk::calibration<double>& c, const char* what) {
 }
 
 /// Calibration and inverse kinematics of the signer's "mother pretty" take (seed 3), on the
-/// clean markers and on the raw take, each computed once.
+/// clean markers or on the raw take, each computed once.
 struct result {
   sk::calibration<double> calibration;
   recovery recovered;
 };
 
-const result& clean_result() {
-  static const result r = [] {
-    const auto t = gapless::synth::perform({"mother", "pretty"}, 3);
-    result out{sk::calibrate(sk::templates::thesis_upper_body(), t.truth), {}};
-    print(out.calibration, "clean");
-    std::printf("clean calibration rms %.3f -> %.3f mm in %d rounds\n", out.calibration.first_rms_mm, out.calibration.rms_mm,
-                out.calibration.rounds);
-    const auto m = sk::solve_motion(out.calibration.skeleton, t.truth);
-    out.recovered = compare(out.calibration.skeleton, m, t, out.calibration.reference_row, 0.0, t.truth);
-    return out;
-  }();
-  return r;
-}
-
-const result& raw_result() {
-  static const result r = [] {
-    const auto t = gapless::synth::perform({"mother", "pretty"}, 3);
-    result out{sk::calibrate(sk::templates::thesis_upper_body(), t.raw), {}};
-    print(out.calibration, "raw");
-    std::printf("raw calibration rms %.3f -> %.3f mm in %d rounds\n", out.calibration.first_rms_mm, out.calibration.rms_mm,
-                out.calibration.rounds);
-    const auto m = sk::solve_motion(out.calibration.skeleton, t.raw);
-    // The clean markers in the raw take's world.
-    auto clean = t.truth;
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(t.heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+result calibrated(bool raw) {
+  const char* what = raw ? "raw" : "clean";
+  const auto t = gapless::synth::perform({"mother", "pretty"}, 3);
+  const auto& take = raw ? t.raw : t.truth;
+  result out{sk::calibrate(sk::templates::thesis_upper_body(), take), {}};
+  print(out.calibration, what);
+  std::printf("%s calibration rms %.3f -> %.3f mm in %d rounds\n", what, out.calibration.first_rms_mm, out.calibration.rms_mm,
+              out.calibration.rounds);
+  const auto m = sk::solve_motion(out.calibration.skeleton, take);
+  // The clean markers in the take's world: the raw take's is turned by its heading and its floor is off.
+  const double heading = raw ? t.heading_rad : 0.0;
+  auto clean = t.truth;
+  if (raw) {
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     for (gapless::index_type row = 0; row < clean.frames(); ++row)
       for (gapless::index_type i = 0; i < clean.markers(); ++i)
         clean.set_position(row, i, turn * clean.position(row, i) + Eigen::Vector3d(0, 0, t.floor_offset_mm));
-    out.recovered = compare(out.calibration.skeleton, m, t, out.calibration.reference_row, t.heading_rad, clean);
-    return out;
-  }();
-  return r;
+  }
+  out.recovered = compare(out.calibration.skeleton, m, t, out.calibration.reference_row, heading, clean);
+  return out;
+}
+
+const result& signer_result(bool raw) {
+  static std::array<std::optional<result>, 2> results; // clean, raw
+  auto& r = results[raw ? 1 : 0];
+  if (!r) r = calibrated(raw);
+  return *r;
 }
 
 void print(const recovery& r, const char* what) {
@@ -161,7 +158,7 @@ void check_goals(const recovery& r) {
 }
 
 TEST_CASE("the thesis-41 template calibrated on the signer's clean markers recovers its joint rotations") {
-  const auto& r = clean_result();
+  const auto& r = signer_result(false);
   print(r.recovered, "clean");
   CHECK(r.calibration.reference_row < 60); // the take starts at rest
   CHECK(r.calibration.rms_mm < r.calibration.first_rms_mm);
@@ -172,7 +169,7 @@ TEST_CASE("the thesis-41 template calibrated on the signer's clean markers recov
 // only marker the finger's curl is interpolated from the ends of the gap, and the signer may
 // have curled and uncurled it meanwhile (printed: "over all frames").
 TEST_CASE("calibrated on the raw take (jitter, gaps, a finger swap, spikes, floor and heading off), inverse kinematics recovers the signer") {
-  const auto& r = raw_result();
+  const auto& r = signer_result(true);
   print(r.recovered, "raw");
   check_goals(r.recovered);
 }
@@ -202,7 +199,7 @@ TEST_CASE("optional markers ride on their segment when the take sees them and ar
 // hand's turn compensate (measured here: the cold start turns both 180 degrees at the block's
 // first frame), so joint angles from more than one thread need that caveat (ik.hpp).
 TEST_CASE("solve_motion on two threads fits the markers as one thread does where the second block starts mid-take") {
-  const auto& r = clean_result();
+  const auto& r = signer_result(false);
   auto take = gapless::synth::perform({"mother", "pretty"}, 3).truth;
   const auto once = take;
   take.append_frames(once);

@@ -83,6 +83,27 @@ std::array<double, 3> direction_of(const json& v, const place& where, const char
   return out;
 }
 
+/// The joint kind `v` names (skeleton::detail::parse_kind reads it); an unknown one is refused
+/// naming `where`.
+sk::joint_kind kind_of(const json& v, const place& where) {
+  const std::string kind = string_of(v, where);
+  try {
+    return sk::detail::parse_kind(kind, where.text);
+  } catch (const gapless::invalid_argument&) {
+    where.fail("must be free, ball, saddle, hinge or fixed, got " + shown(v));
+  }
+}
+
+/// The index of the joint of `b` named `name` (body::joint_index); refused naming `where` and
+/// what the name must be (`must`).
+index_type joint_of(const sk::body<double>& b, const std::string& name, const place& where, const char* must) {
+  try {
+    return b.joint_index(name);
+  } catch (const gapless::invalid_argument&) {
+    where.fail("names \"" + name + "\", which is not " + must);
+  }
+}
+
 /// Refuses fields of `object` that are not in `known` (a typo is an error, not a default).
 void only_fields(const json& object, std::initializer_list<const char*> known, const place& where) {
   for (const auto& item : object.items()) {
@@ -229,11 +250,7 @@ sk::skeleton_template template_from_json(const json& j, const std::string& sourc
                     "optional_markers"},
                 here);
     if (s.contains("parent")) seg.parent = string_of(s["parent"], here / "parent");
-    if (s.contains("kind")) {
-      seg.kind = string_of(s["kind"], here / "kind");
-      if (seg.kind != "free" && seg.kind != "ball" && seg.kind != "saddle" && seg.kind != "hinge" && seg.kind != "fixed")
-        (here / "kind").fail("must be free, ball, saddle, hinge or fixed, got " + shown(s["kind"]));
-    }
+    if (s.contains("kind")) seg.kind = sk::kind_name(kind_of(s["kind"], here / "kind"));
     if (s.contains("markers")) seg.markers = names_of(s["markers"], here / "markers");
     if (s.contains("centre")) seg.centre = names_of(s["centre"], here / "centre");
     if (s.contains("centre_offset_mm"))
@@ -344,18 +361,10 @@ sk::body<double> body_from_json(const json& j, const std::string& source) {
     sk::joint<double> jt;
     jt.name = string_of(member(o, "name", at), at / "name");
     const place here{at.text + " \"" + jt.name + "\""};
-    const std::string kind = string_of(member(o, "kind", here), here / "kind");
-    bool known = false;
-    for (auto k : {sk::joint_kind::free, sk::joint_kind::ball, sk::joint_kind::saddle, sk::joint_kind::hinge, sk::joint_kind::fixed})
-      if (kind == sk::kind_name(k)) jt.kind = k, known = true;
-    if (!known) (here / "kind").fail("must be free, ball, saddle, hinge or fixed, got " + shown(o["kind"]));
+    jt.kind = kind_of(member(o, "kind", here), here / "kind");
     const json& parent = member(o, "parent", here);
-    if (!parent.is_null()) {
-      const std::string p = string_of(parent, here / "parent");
-      for (std::size_t k = 0; k < b.joints.size(); ++k)
-        if (b.joints[k].name == p) jt.parent = static_cast<index_type>(k);
-      if (jt.parent < 0) (here / "parent").fail("names \"" + p + "\", which is not a joint listed before it");
-    }
+    if (!parent.is_null())
+      jt.parent = joint_of(b, string_of(parent, here / "parent"), here / "parent", "a joint listed before it");
     jt.offset = vector_of(member(o, "offset_mm", here), here / "offset_mm", "an offset in mm in the parent's frame");
     if (o.contains("axes")) {
       if (!o["axes"].is_array() || o["axes"].size() > 2) (here / "axes").fail("must be an array of at most two directions");
@@ -382,11 +391,7 @@ sk::body<double> body_from_json(const json& j, const std::string& source) {
     sk::segment_marker<double> m;
     m.name = string_of(member(o, "name", at), at / "name");
     const place here{at.text + " \"" + m.name + "\""};
-    const std::string segment = string_of(member(o, "segment", here), here / "segment");
-    m.segment = -1;
-    for (std::size_t k = 0; k < b.joints.size(); ++k)
-      if (b.joints[k].name == segment) m.segment = static_cast<index_type>(k);
-    if (m.segment < 0) (here / "segment").fail("names \"" + segment + "\", which is not a joint of the skeleton");
+    m.segment = joint_of(b, string_of(member(o, "segment", here), here / "segment"), here / "segment", "a joint of the skeleton");
     m.offset = vector_of(member(o, "offset_mm", here), here / "offset_mm", "an offset in mm in the segment's frame");
     if (o.contains("weight")) m.weight = number_of(o["weight"], here / "weight");
     b.markers.push_back(m);
@@ -463,8 +468,9 @@ std::string calibration_file_text(const sk::calibration<double>& c, const sk::sk
   return skeleton_json_text(calibration_to_json(c, t, source, take_first_frame));
 }
 
-sk::body<double> read_skeleton_file(const std::string& path) {
-  const json j = parse_file(path, "skeleton file");
+sk::body<double> read_skeleton_file(const std::string& path) { return skeleton_file_body(parse_file(path, "skeleton file"), path); }
+
+sk::body<double> skeleton_file_body(const json& j, const std::string& path) {
   if (!j.is_object() || !j.contains("format") || j["format"] != "gapless skeleton 1" || !j.contains("skeleton"))
     throw usage_error("skeleton file \"" + path + "\" is not a file that gapless skeleton wrote (no \"format\": \"gapless skeleton 1\" "
                       "and \"skeleton\"); write one with gapless skeleton IN.c3d -o SKELETON.json");

@@ -62,6 +62,9 @@ std::string calibration_file_text(const skeleton::calibration<double>& c, const 
 
 /// The body of a file `gapless skeleton` wrote (its "skeleton"); errors name the file.
 skeleton::body<double> read_skeleton_file(const std::string& path);
+/// The same from the file's JSON `j`, already parsed (gapless view reads it once to tell a
+/// skeleton file from a template file).
+skeleton::body<double> skeleton_file_body(const nlohmann::json& j, const std::string& path);
 
 /// "functional" when a fit of the motion decided the joint (SCoRE, SARA, a sphere or circle
 /// fit), "rule" when the template's rule did (a declined fit included), "root" for the root.

@@ -300,6 +300,7 @@ void write_view(const view_request& r, std::ostream& log) {
   std::vector<std::string> inputs{r.in};
   if (!r.in2.empty()) inputs.push_back(r.in2);
   check_files({r.in, r.in2, r.annotations}, {r.out});
+  refuse_to_overwrite(r.skeleton, r.out); // a skeleton or template file; a built-in name is no file
   std::vector<take> takes;
   for (const auto& in : inputs) takes.push_back(load_take(in));
   if (takes.size() == 2 && takes[0].rec.points.rate() != takes[1].rec.points.rate())

@@ -10,7 +10,7 @@ namespace gapless::cli {
 /// What `gapless view` is asked: its options, by the same names.
 struct view_request {
   std::string in, in2, out, labels, annotations, links, title, vertical = "auto";
-  std::string skeleton; ///< a built-in template, a template file, or a file gapless skeleton wrote; empty: no bones
+  std::string skeleton; ///< a built-in template, a template file, or a file gapless skeleton wrote (never overwritten by `out`); empty: no bones
   double trail = 1.0;
 };
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -17,12 +18,14 @@ namespace gapless::cli {
 
 namespace {
 
-/// Whether `path` is a file `gapless skeleton` wrote (a calibration), not a template file.
-bool is_skeleton_file(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) return false;
+/// The JSON of `path` when it is a file `gapless skeleton` wrote (a calibration), parsed once;
+/// nothing for a template file or a built-in name.
+std::optional<nlohmann::json> skeleton_file_json(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) return std::nullopt;
   std::ifstream in(path);
-  const auto j = nlohmann::json::parse(in, nullptr, false);
-  return j.is_object() && j.contains("format") && j.contains("skeleton");
+  auto j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_object() || !j.contains("format") || !j.contains("skeleton")) return std::nullopt;
+  return j;
 }
 
 } // namespace
@@ -30,8 +33,8 @@ bool is_skeleton_file(const std::string& path) {
 bone_tracks track_bones(const std::string& option, const clip<double>& take, const std::string& file) {
   bone_tracks out;
   skeleton::body<double> body;
-  if (is_skeleton_file(option)) {
-    body = read_skeleton_file(option);
+  if (const auto j = skeleton_file_json(option)) {
+    body = skeleton_file_body(*j, option);
     out.source = option;
   } else {
     const auto t = choose_template(option, &take, file);

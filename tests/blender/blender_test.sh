@@ -7,7 +7,7 @@
 # Usage: blender_test.sh GAPLESS_BVH_SAMPLE IMPORT_BVH_PY
 # Without Blender: exit 77 (ctest: skipped), or a failure when GAPLESS_REQUIRE_BLENDER=1.
 # BLENDER=/path/to/blender picks the program.
-source "$(dirname "$0")/../cli/harness.sh" "$@" # the scratch folder, check and finish
+source "$(dirname "$0")/../cli/harness.sh" "$@" # the scratch folder, check, skip_without and finish
 sample=$1 import_script=$2
 
 check "the sample writes a BVH file and its expected positions" \
@@ -15,13 +15,7 @@ check "the sample writes a BVH file and its expected positions" \
 check "the sample file announces its 300 frames" grep -q '^Frames: 300$' "$work/sample.bvh"
 
 blender=${BLENDER-$(command -v blender)}
-if [ -z "$blender" ] || ! [ -x "$(command -v "$blender")" ]; then
-  echo "$passed passed, $failed failed"
-  [ "$failed" -eq 0 ] || exit 1
-  if [ "${GAPLESS_REQUIRE_BLENDER:-0}" = 1 ]; then echo "FAILED: blender not installed"; exit 1; fi
-  echo "SKIPPED: blender not installed (the Blender import checks did not run)"
-  exit 77
-fi
+skip_without "$blender" blender GAPLESS_REQUIRE_BLENDER "the Blender import checks"
 
 # Blender frames 1, 151 and 300 are the file's rows 0, 150 and 299 (the importer starts at frame 1).
 started=$(date +%s%N)

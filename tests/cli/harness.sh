@@ -1,5 +1,6 @@
 # Shared by the CLI test scripts (sourced, not run): the arguments every script gets, a
-# scratch folder removed on exit, and the two checks with their counters.
+# scratch folder removed on exit, the two checks with their counters, and the skip when a
+# program the later checks need is not installed.
 # Usage in a script: source "$(dirname "$0")/harness.sh" "$@"   …checks…   finish
 set -uo pipefail
 gapless=$1 demo_clip=${2:-} data=${3:-}
@@ -26,6 +27,17 @@ recording_files() { # sets `files`: every shared recording, or under the sanitiz
     for n in PiG_Motion-FlatFoot-Full walking2 kinematics_basket_sprint sub_labels Eb015vi TESTDPI \
              M1_02_v2_gest1_sample0 FunctionalLHip; do files+=("$data/$n.c3d"); done
   fi
+}
+skip_without() { # skip_without PROGRAM NAME REQUIRE_VARIABLE WHAT: returns when PROGRAM runs; else the
+  # summary, then exit 1 when a check failed or $REQUIRE_VARIABLE is 1, and 77 (ctest: skipped)
+  # otherwise, saying that WHAT did not run
+  local program=$1 name=$2 require=$3 what=$4
+  [ -n "$program" ] && [ -x "$(command -v "$program")" ] && return 0
+  echo "$passed passed, $failed failed"
+  [ "$failed" -eq 0 ] || exit 1
+  if [ "${!require:-0}" = 1 ]; then echo "FAILED: $name not installed"; exit 1; fi
+  echo "SKIPPED: $name not installed ($what did not run)"
+  exit 77
 }
 finish() { # the summary line; the exit status says whether every check passed
   echo "$passed passed, $failed failed"

@@ -116,6 +116,15 @@ fails_with "view refuses to overwrite its input" "refusing to overwrite" "$gaple
 fails_with "view refuses to overwrite its second input" "refusing to overwrite" \
   "$gapless" view "$work/second.c3d" "$work/raw.c3d" -o "$work/./raw.c3d"
 check "the input is unchanged" cmp "$work/raw.c3d" "$work/raw.copy"
+"$gapless" skeleton --template thesis-41 --write-template "$work/template.json" >/dev/null &&
+  "$gapless" skeleton "$work/synth/cat.c3d" -o "$work/skeleton.json" >/dev/null &&
+  cp "$work/template.json" "$work/template.copy" && cp "$work/skeleton.json" "$work/skeleton.copy" ||
+  { echo "writing the template and skeleton files failed"; failed=$((failed + 1)); }
+fails_with "view refuses to overwrite its --skeleton template file" "refusing to overwrite" \
+  "$gapless" view "$work/synth/cat.c3d" --skeleton "$work/template.json" -o "$work/template.json"
+fails_with "view refuses to overwrite its --skeleton skeleton file" "refusing to overwrite" \
+  "$gapless" view "$work/synth/cat.c3d" --skeleton "$work/skeleton.json" -o "$work/./skeleton.json"
+check "the --skeleton files are unchanged" bash -c "cmp '$work/template.json' '$work/template.copy' && cmp '$work/skeleton.json' '$work/skeleton.copy'"
 if [ -d "$data" ] && [ -f "$data/test1.c3d" ]; then
   check "a y-up recording is shown y-up" bash -c "'$gapless' view '$data/test1.c3d' -o '$work/real.html' | grep -q 'vertical axis y'"
 else
@@ -124,13 +133,7 @@ fi
 
 # --- the page in a browser ---------------------------------------------------------------
 chromium=${CHROMIUM-$(command -v chromium || command -v chromium-browser || command -v google-chrome)}
-if [ -z "$chromium" ] || ! [ -x "$(command -v "$chromium")" ]; then
-  echo "$passed passed, $failed failed"
-  [ "$failed" -eq 0 ] || exit 1
-  if [ "${GAPLESS_REQUIRE_BROWSER:-0}" = 1 ]; then echo "FAILED: chromium not installed"; exit 1; fi
-  echo "SKIPPED: chromium not installed (the browser checks of the page did not run)"
-  exit 77
-fi
+skip_without "$chromium" chromium GAPLESS_REQUIRE_BROWSER "the browser checks of the page"
 
 cat >"$work/wrapper.html" <<'HTML'
 <!doctype html>
