@@ -473,6 +473,10 @@ TEST_CASE("hand and trunk markers: by name, then by how much they move") {
   CHECK(markers::hand_markers(wrists) == std::vector<index_type>{0});
   wrists.rename_marker(0, "C7");
   CHECK(markers::hand_markers(wrists) == std::vector<index_type>{5, 6});
+  // Trunk markers with a subject prefix are the same trunk markers.
+  auto prefixed = take;
+  for (index_type m = 0; m < take.markers(); ++m) prefixed.rename_marker(m, "Signer:" + take.marker_name(m));
+  CHECK(markers::trunk_markers(prefixed) == std::vector<index_type>{0, 1, 2, 3, 4});
 }
 
 namespace {

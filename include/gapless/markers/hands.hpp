@@ -159,14 +159,14 @@ std::vector<index_type> hand_markers(const clip<Real>& c, const std::vector<std:
 
 /// The trunk markers of a take when `names` is empty: the Plug-in-Gait trunk and pelvis
 /// markers present (`plug_in_gait_trunk`: C7, T10, CLAV, STRN, RBAK, LSHO, RSHO, LASI, RASI,
-/// LPSI, RPSI, SACR), else the quarter of the markers (at least 3) with the shortest path —
+/// LPSI, RPSI, SACR, with or without a "Subject:" prefix), else the quarter of the markers (at least 3) with the shortest path —
 /// the ones that move least are the body, not the hands. With `names` given, exactly those.
 template <std::floating_point Real>
 std::vector<index_type> trunk_markers(const clip<Real>& c, const std::vector<std::string>& names = {}) {
   if (!names.empty()) return detail::indices_of(c, names);
   std::vector<index_type> found;
   for (index_type m = 0; m < c.markers(); ++m)
-    if (std::find(std::begin(plug_in_gait_trunk), std::end(plug_in_gait_trunk), detail::upper(c.marker_name(m))) !=
+    if (std::find(std::begin(plug_in_gait_trunk), std::end(plug_in_gait_trunk), marker_label(c.marker_name(m))) !=
         std::end(plug_in_gait_trunk))
       found.push_back(m);
   if (found.size() >= 2) return found;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "gapless/core/clip.hpp"
+#include "gapless/core/detail/numbers.hpp"
 #include "gapless/core/result.hpp"
 #include "gapless/core/error.hpp"
 
@@ -72,11 +73,10 @@ double prediction_miss(const clip<Real>& c, index_type m, index_type r, const ty
   return double((at - (Real(2) * c.position(r - 1, m) - c.position(r - 2, m))).norm());
 }
 
+/// The median of `v` (gapless::detail::median), 0 for none.
 inline double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+  const double m = gapless::detail::median(std::move(v));
+  return std::isfinite(m) ? m : 0;
 }
 
 } // namespace detail
