@@ -17,13 +17,18 @@ namespace gapless::cli {
 /// them: by label, without case or "Subject:" prefix), in the template's order.
 std::vector<std::string> missing_markers(const skeleton::skeleton_template& t, const clip<double>& take);
 
-/// The template `--template` names: a built-in name, or a JSON file (skeleton_json.hpp). When
-/// `option` is empty, the first built-in template whose markers `take` (read from `file`)
-/// all has; none: usage_error listing every built-in template and what the take lacks of it.
+/// `--template proposed`: the template skeleton::propose_template makes from the take's rigid
+/// clusters (docs/reference/skeleton_propose.md).
+inline constexpr const char* proposed_template_name = "proposed";
+
+/// The template `--template` names: a built-in name, "proposed" (from `take`'s rigid clusters;
+/// its report on stderr), or a JSON file (skeleton_json.hpp). When `option` is empty, the first
+/// built-in template whose markers `take` (read from `file`) all has and sees in some frame;
+/// none: a proposed one, with a note on stderr saying what every built-in template lacks.
 skeleton::skeleton_template choose_template(const std::string& option, const clip<double>* take, const std::string& file);
 
 /// calibrate(t, take) with the tool's options; `reference_row` −1 for calibrate's choice.
-/// The library's refusals come back as usage_error.
+/// The library's refusals come back as usage_error (saying so when `t` was proposed).
 skeleton::calibration<double> calibrate_take(const skeleton::skeleton_template& t, const clip<double>& take,
                                              index_type reference_row);
 

@@ -6,8 +6,8 @@
 # of the file (to 0.1 mm; skipped visibly without Blender unless GAPLESS_REQUIRE_BLENDER=1); on
 # the shared sign-language take M1_02_v2_gest1_sample0 with full-body-fingers-83 (skipped
 # visibly without the recordings; both in the release half only, GAPLESS_QUICK=1 leaves them out);
-# and the refusals: template markers missing, no template
-# fits, unknown template, malformed template files, output = input, a truncated C3D.
+# a template proposed from the take's rigid clusters (--template proposed, and when no built-in
+# template fits); and the refusals: template markers missing, unknown template, malformed template files, output = input, a truncated C3D.
 # Usage: skeleton_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
 source "$(dirname "$0")/harness.sh" "$@"
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -199,6 +199,34 @@ else
   skipped+=("the M1_02 checks (the shared recordings are absent: $data)")
 fi
 
+# --- a template proposed from the take's rigid clusters ---------------------------------------
+check "--template proposed: the report on stderr, the proposal written as a template file" bash -c "
+  '$gapless' skeleton '$take' --template proposed --write-template '$work/proposed.json' >'$work/proposed.txt' 2>'$work/proposed.err' &&
+  grep -q '^proposed a template from [0-9]* rigid clusters of 41 markers' '$work/proposed.err' &&
+  grep -q '^clusters:' '$work/proposed.err' && grep -q '^joints:' '$work/proposed.err' &&
+  grep -q 'left and right may be swapped: check them' '$work/proposed.err' &&
+  grep -q '^wrote template proposed (.* segments, 41 markers) to $work/proposed.json' '$work/proposed.txt'"
+check "the proposal is a tree of the take's markers: a free root first, balls and saddles (links) after their parents" python3 -c "
+import json, sys
+t = json.load(open(sys.argv[1]))
+assert t['name'] == 'proposed', t['name']
+s = t['segments']
+assert s[0]['kind'] == 'free' and s[0]['parent'] == '', s[0]
+names = [x['name'] for x in s]
+for x in s[1:]:
+    assert names.index(x['parent']) < names.index(x['name']) and x['kind'] in ('ball', 'saddle'), x
+    assert len(x['axes']) == (2 if x['kind'] == 'saddle' else 0) and len(x['centre']) == 1, x
+markers = [m for x in s for m in x['markers']]
+assert len(markers) == len(set(markers)) == 41, len(markers)" "$work/proposed.json"
+timed "the proposal written out calibrates as --template FILE.json" bash -c "
+  '$gapless' skeleton '$take' --template '$work/proposed.json' -o '$work/proposed.skeleton.json' >'$work/proposed.cal.txt' &&
+  grep -q '^calibrated proposed to .*: .* joints, 41 markers' '$work/proposed.cal.txt'"
+"$demo_clip" "$work/demo.c3d" >/dev/null
+check "no built-in template fits: one is proposed, with a note saying what each built-in one lacks" bash -c "
+  '$gapless' skeleton '$work/demo.c3d' --write-template '$work/demo.proposed.json' >'$work/demo.txt' 2>'$work/demo.err' &&
+  grep -q '^note: no built-in template fits .*demo.c3d.*thesis-41 lacks .* of its 41 markers.*proposed a template from [0-9]* rigid clusters .*check it, edit it: .*--write-template FILE.json' '$work/demo.err' &&
+  grep -q '^wrote template proposed' '$work/demo.txt' && [ -s '$work/demo.proposed.json' ]"
+
 # --- refusals -------------------------------------------------------------------------------
 # refused NAME TEXT COMMAND...: exit 1, "gapless: error:" and TEXT on stderr, no output file.
 refused() {
@@ -211,12 +239,8 @@ sha256sum "$take" "$work/edited.json" "$work/cat.skeleton.json" >"$work/before.s
 refused "template markers missing: named, with what to do" \
   "the take has no marker LFWT, LMWT, LBWT, RFWT, RMWT, RBWT, ARIEL, LBHD.* of template 'full-body-fingers-83'; choose a template for this marker set, or write one (gapless skeleton --write-template FILE.json" \
   "$gapless" skeleton "$take" --template full-body-fingers-83 -o "$work/never.json"
-"$demo_clip" "$work/demo.c3d" >/dev/null
-refused "no built-in template fits: each named with what the take lacks" \
-  "has the markers of no built-in skeleton template; thesis-41 lacks .* of its 41 markers (.*); full-body-fingers-83 lacks .* of its 83 markers.*gapless skeleton --template NAME --write-template FILE.json" \
-  "$gapless" skeleton "$work/demo.c3d" -o "$work/never.json"
-refused "bvh: no built-in template fits" "has the markers of no built-in skeleton template" \
-  "$gapless" bvh "$work/demo.c3d" -o "$work/never.bvh"
+refused "--template proposed without a take to propose from" "--template proposed needs IN.c3d, the take to propose a template from" \
+  "$gapless" skeleton --template proposed --write-template "$work/never.json"
 refused "unknown template" '--template "thesis-42" is neither a built-in template (thesis-41, full-body-fingers-83' \
   "$gapless" skeleton "$take" --template thesis-42 -o "$work/never.json"
 refused "a template file that does not exist" "cannot read the template \"$work/absent.json\": no such file" \

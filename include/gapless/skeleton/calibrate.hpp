@@ -139,12 +139,10 @@ inline std::vector<index_type> template_parents(const skeleton_template& t) {
 
 } // namespace detail
 
-/// Calibrates template `t` to `take` (see the file comment). Throws, naming what is wrong and
-/// what to do, when a template marker is not in the take, the take is too short, a rule's
-/// markers are never seen, or a segment and its children carry too few markers for its
-/// joint's degrees of freedom.
+/// One calibration of `t` to `take`, every functional fit the template asks for tried once;
+/// `calibrate` (below) is what to call.
 template <std::floating_point Real>
-calibration<Real> calibrate(const skeleton_template& t, const clip<Real>& take, const calibration_options& options = {}) {
+calibration<Real> calibrate_once(const skeleton_template& t, const clip<Real>& take, const calibration_options& options = {}) {
   using gapless::detail::expects;
   using detail::transform;
   using points = Eigen::Matrix<Real, 3, Eigen::Dynamic>;
@@ -582,6 +580,85 @@ calibration<Real> calibrate(const skeleton_template& t, const clip<Real>& take, 
     out.markers.push_back(m);
   }
   return out;
+}
+
+/// Calibrates template `t` to `take` (see the file comment). Throws, naming what is wrong and
+/// what to do, when a template marker is not in the take, the take is too short, a rule's
+/// markers are never seen, or a segment and its children carry too few markers for its
+/// joint's degrees of freedom.
+///
+/// The reference pose sets the segment frames, and with them the template's hinge and saddle
+/// axes: a reference far from the pose the template describes (an arm raised and turned, where
+/// the template's elbow axes assume it hanging) leaves markers that no pose fits. So when the
+/// reference row is calibrate's choice and the worst marker's RMS is above max(10 mm, 3 × the
+/// take's), four more rows that see as many of the template's markers (at 1/5 … 4/5 of them)
+/// are tried beside it on at most 50 rows and 5 rounds, the best is calibrated in full, and
+/// kept, with a note, when its RMS is lower (docs/reference/skeleton_calibrate.md: the demo's
+/// natural cat-black from its first frame, the left arm raised, LELB 26.3 mm and 4.12 mm over
+/// all markers; from the row the retry finds, 0.37 mm).
+template <std::floating_point Real>
+calibration<Real> calibrate(const skeleton_template& t, const clip<Real>& take, const calibration_options& options = {}) {
+  auto best = calibrate_once(t, take, options);
+  const auto worst =
+      std::max_element(best.markers.begin(), best.markers.end(), [](const auto& a, const auto& b) { return !(a.rms_mm >= b.rms_mm); });
+  if (options.reference_row >= 0 || worst == best.markers.end() || !(worst->rms_mm > std::max(10.0, 3 * best.rms_mm))) return best;
+  // The rows that see as many of the template's markers as the first reference row does.
+  std::set<std::string> wanted;
+  for (const auto& seg : t.segments)
+    for (const auto& m : seg.markers) wanted.insert(markers::marker_label(m));
+  std::vector<index_type> columns;
+  for (index_type m = 0; m < take.markers(); ++m)
+    if (take.is_position(m) && wanted.contains(markers::marker_label(take.marker_name(m)))) columns.push_back(m);
+  auto seen_in = [&](index_type r) {
+    index_type n = 0;
+    for (auto m : columns) n += take.is_gap(r, m) ? 0 : 1;
+    return n;
+  };
+  const index_type most = seen_in(best.reference_row);
+  std::vector<index_type> rows;
+  for (index_type r = 0; r < take.frames(); ++r)
+    if (seen_in(r) >= most) rows.push_back(r);
+  const std::string first_marker = worst->marker;
+  const double first_worst = worst->rms_mm, first_rms = best.rms_mm;
+  const index_type first_row = best.reference_row;
+  // Trials on fewer rows and rounds, the first row among them for a fair comparison; the best
+  // row is then calibrated in full. A row the calibration refuses is passed over.
+  auto trial_options = options;
+  trial_options.max_frames = std::min<index_type>(options.max_frames, 50);
+  trial_options.refinement_rounds = std::min(options.refinement_rounds, 5);
+  auto trial = [&](index_type row) {
+    trial_options.reference_row = row;
+    try {
+      return calibrate_once(t, take, trial_options).rms_mm;
+    } catch (const invalid_argument&) {
+      return std::numeric_limits<double>::infinity();
+    }
+  };
+  double trial_best = trial(first_row);
+  index_type trial_row = first_row;
+  for (int k = 1; k <= 4; ++k) {
+    const index_type row = rows[rows.size() * std::size_t(k) / 5];
+    if (row == first_row) continue;
+    if (const double rms = trial(row); rms < trial_best) {
+      trial_best = rms;
+      trial_row = row;
+    }
+  }
+  if (trial_row != first_row) {
+    auto again_options = options;
+    again_options.reference_row = trial_row;
+    auto again = calibrate_once(t, take, again_options);
+    if (again.rms_mm < best.rms_mm) best = std::move(again);
+  }
+  if (best.reference_row != first_row) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "the first reference row (%ld) left %s at %.1f mm RMS (%.2f mm over all markers): a pose far from the template's, whose "
+                  "joint axes are set there; row %ld, which sees as many markers, fits better (%.2f mm over all markers)",
+                  long(first_row), first_marker.c_str(), first_worst, first_rms, long(best.reference_row), best.rms_mm);
+    best.notes.emplace_back(text);
+  }
+  return best;
 }
 
 } // namespace gapless::skeleton
