@@ -74,6 +74,11 @@ if(TARGET gapless-bvh-sample AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/blender_test.sh $<TARGET_FILE:gapless-bvh-sample>
             ${CMAKE_CURRENT_SOURCE_DIR}/blender/import_bvh.py)
   set_tests_properties(bvh_blender PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # The tutorial's picture's script (examples/blender/render_bvh.py), at a small size.
+  add_test(NAME bvh_blender_render
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/render_test.sh $<TARGET_FILE:gapless-bvh-sample>
+            ${PROJECT_SOURCE_DIR}/examples/blender/render_bvh.py)
+  set_tests_properties(bvh_blender_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 # A consumer project that find_package(gapless)s this build tree.

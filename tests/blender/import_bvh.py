@@ -19,9 +19,13 @@ a --python script raises, so the script exits explicitly.
 """
 import builtins
 import json
+import os
 import sys
 import time
-import traceback
+
+# Blender's importer and its Python 3.11 fix, shared with examples/blender/render_bvh.py.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "blender"))
+import blender_bvh  # noqa: E402
 
 
 def arguments():
@@ -37,36 +41,13 @@ def arguments():
     return argv[0], argv[1], [int(f) for f in argv[2:]], scale
 
 
-def patch_python_311_open():
-    """Blender 3.4's importer opens the file with mode 'rU', which Python 3.11 removed (Debian's
-    blender 3.4 runs on the system's Python 3.11, where every BVH import then fails with
-    "ValueError: invalid mode: 'rU'"). Give the importer's module an open() that drops the 'U'
-    (universal newlines are the default in Python 3 anyway)."""
-    import io_anim_bvh.import_bvh as importer
-    with builtins.open(importer.__file__, encoding="utf-8") as source:
-        uses_ru = "'rU'" in source.read()
-    if uses_ru and sys.version_info >= (3, 11):
-        def open_without_u(file, mode="r", *args, **kwargs):
-            return builtins.open(file, mode.replace("U", ""), *args, **kwargs)
-        importer.open = open_without_u
-        print("import_bvh.py: note: Blender's BVH importer opens files with mode 'rU', which Python %d.%d "
-              "rejects; patched its open() to drop the 'U'" % sys.version_info[:2])
-
-
 def main():
     import bpy
     path, out_path, frames, scale = arguments()
-    patch_python_311_open()
     started = time.monotonic()
-    result = bpy.ops.import_anim.bvh(filepath=path, global_scale=scale, update_scene_fps=True,
-                                     update_scene_duration=True)
+    armature = blender_bvh.import_bvh(path, scale)
     import_seconds = time.monotonic() - started
-    if result != {"FINISHED"}:
-        raise RuntimeError("bpy.ops.import_anim.bvh returned %r" % (result,))
     scene = bpy.context.scene
-    armature = bpy.context.view_layer.objects.active
-    if armature is None or armature.type != "ARMATURE":
-        raise RuntimeError("the import made no active armature")
     action = armature.animation_data.action if armature.animation_data else None
     report = {
         "blender": bpy.app.version_string,
@@ -90,11 +71,4 @@ def main():
         json.dump(report, out, indent=1)
 
 
-try:
-    main()
-except SystemExit:
-    raise
-except BaseException:
-    traceback.print_exc()
-    sys.exit(1)
-sys.exit(0)
+blender_bvh.run(main)
