@@ -7,6 +7,7 @@
 #include "gapless/core.hpp"
 #include "gapless/interp.hpp"
 #include "gapless/geometry.hpp"
+#include "gapless/rotation.hpp"
 #include "gapless/markers.hpp"
 #include "gapless/fill.hpp"
 #include "gapless/filter.hpp"
