@@ -181,11 +181,13 @@ TEST_CASE("untouched real recordings: the IK repair changes nothing") {
     const std::string file = r.file;
     CAPTURE(file);
     const auto take = gapless::c3d::read(gapless::testing::real_data_dir() / r.file).points;
-    // A quicker calibration than the default (100 sampled rows, 10 rounds): its residuals are
-    // larger, which makes the check harder, not easier.
+    // A quicker calibration than the default (100 sampled rows, 10 rounds, and the first
+    // reference row without calibrate's search for a better one): its residuals are larger,
+    // which makes the check harder, not easier.
     sk::calibration_options quick;
     quick.max_frames = 100;
     quick.refinement_rounds = 10;
+    quick.reference_row = 0;
     const auto b = sk::calibrate(sk::templates::by_name(r.template_name), take, quick).skeleton;
     // As the IK repair is meant to run: after the continuity repair (which changes nothing
     // here but the tennis serve's one real jump, LWRA on LWRB at one row).

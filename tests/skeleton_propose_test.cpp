@@ -218,8 +218,8 @@ TEST_CASE("propose_template leaves out model outputs and points seen too rarely,
 }
 
 // Under AddressSanitizer the 33 recordings take many minutes (calibrate tries more reference rows
-// where a marker fits badly, as it does on most proposals): there, a spread of eight, the ones
-// tests/cli/harness.sh's GAPLESS_QUICK picks. The release build runs them all.
+// where a marker fits badly, as it does on most proposals; eight of them took over 15 minutes):
+// there, four small ones in the three file formats. The release build runs them all.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool sanitized = true;
 #elif defined(__has_feature)
@@ -236,8 +236,7 @@ TEST_CASE("propose_template and calibrate on every shared recording") {
   if (!gapless::testing::have_real_data()) return;
   int files = 0, calibrated = 0;
   std::vector<std::filesystem::path> paths; // in name order, as the table is
-  const std::set<std::string> quick{"PiG_Motion-FlatFoot-Full.c3d", "walking2.c3d", "kinematics_basket_sprint.c3d", "sub_labels.c3d",
-                                    "Eb015vi.c3d", "TESTDPI.c3d", "M1_02_v2_gest1_sample0.c3d", "FunctionalLHip.c3d"};
+  const std::set<std::string> quick{"Eb015vi.c3d", "TESTDPI.c3d", "FunctionalLHip.c3d", "bigparlove.c3d"};
   for (const auto& entry : std::filesystem::directory_iterator(gapless::testing::real_data_dir()))
     if (entry.path().extension() == ".c3d" && (!sanitized || quick.contains(entry.path().filename().string())))
       paths.push_back(entry.path());
@@ -269,7 +268,7 @@ TEST_CASE("propose_template and calibrate on every shared recording") {
     }
   }
   MESSAGE(calibrated << " of " << files << " recordings proposed and calibrated");
-  const int expected = sanitized ? 8 : 33;
+  const int expected = sanitized ? 4 : 33;
   CHECK(files == expected);
   CHECK(calibrated == expected);
 }

@@ -14,6 +14,7 @@
 #include "c3d/c3d.hpp"
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -49,6 +50,11 @@ TEST_CASE("full-body-fingers-83 on the sign-language take: calibrated, solved, r
   const auto cal = sk::calibrate(sk::templates::full_body_fingers(), take);
   CHECK(cal.skeleton.marker_count() == 83);
   CHECK(cal.rms_mm < cal.first_rms_mm);
+  // From row 0 the right wrist marker ROWR fits to 23 mm only: calibrate tries other reference
+  // rows and keeps a better one, with a note (docs/reference/skeleton_calibrate.md, step 2).
+  CHECK(cal.reference_row != 0);
+  CHECK(cal.rms_mm < 4.4);
+  CHECK(std::any_of(cal.notes.begin(), cal.notes.end(), [](const std::string& n) { return n.starts_with("the first reference row (0) left ROWR"); }));
   const auto m = sk::solve_motion(cal.skeleton, take);
   CHECK(m.residual_mm.allFinite()); // the take has no gaps
   for (const auto& entry : residual_per_segment(cal.skeleton, m)) { // not a structured binding: clang 14 cannot capture one
