@@ -35,9 +35,8 @@ assert r['size'] == [480, 200], r['size']
 assert 0.005 < r['subject_fraction'] < 0.5, r['subject_fraction']
 print('subject %.1f %% of the picture, rendered in %.1f s' % (100 * r['subject_fraction'], r['render_seconds']))" "$work/report.json"
 grep -h "subject" "$work/out" 2>/dev/null
-check "a wrong count of labels is refused with a message" bash -c "
-  ! '$blender' -b --factory-startup --python '$render_script' -- '$work/sample.bvh' '$work/never.png' 1 2 --labels one \
-    >'$work/bad.log' 2>&1 || ! [ -e '$work/never.png' ]
+check "a wrong count of labels is refused with a message, and nothing is rendered" bash -c "
+  '$blender' -b --factory-startup --python '$render_script' -- '$work/sample.bvh' '$work/never.png' 1 2 --labels one >'$work/bad.log' 2>&1
   grep -q 'render_bvh.py: 1 labels for 2 frames' '$work/bad.log' && ! [ -e '$work/never.png' ]"
 
 finish
