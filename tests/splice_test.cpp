@@ -789,3 +789,130 @@ TEST_CASE("splice options take designated initializers for any subset of their f
   CHECK_FALSE(bo.manual.has_value());
   CHECK_FALSE(rule.space.has_value());
 }
+
+namespace {
+
+/// A policy that makes marker A on its line and leaves marker B NaN in every frame but the
+/// first; it counts its calls.
+struct only_marker_a {
+  static constexpr const char* name = "only A";
+  int* calls = nullptr;
+  template <std::floating_point Real>
+  typename clip<Real>::matrix transition(const sign<Real>& a, const sign<Real>& b, index_type frames) const {
+    if (calls) ++*calls;
+    auto out = splice::interpolated<interp::linear<double>>{}.transition(a, b, frames);
+    out.block(1, 3, frames - 1, 3).setConstant(std::numeric_limits<Real>::quiet_NaN());
+    out(0, 3) = Real(12345); // a value the fallback would not make: it must stay
+    return out;
+  }
+};
+
+} // namespace
+
+TEST_CASE_TEMPLATE("with_fallback: the primary's positions kept, the ones it leaves NaN made by the fallback", Real, float, double) {
+  const auto a = straight_sign<Real>(40, 0), b = straight_sign<Real>(40, 52);
+  const auto truth = straight_sign<Real>(12, 40);
+  int primary_calls = 0, fallback_calls = 0;
+  const splice::with_fallback<only_marker_a, only_marker_a> both{.primary = {&primary_calls}, .fallback = {&fallback_calls}};
+  static_assert(splice::transition_policy<std::remove_const_t<decltype(both)>, Real>);
+  CHECK(std::string(both.name) == "only A");
+  // A fallback that leaves the same positions NaN: they stay NaN, the primary's values stay.
+  const auto same = both.transition(a, b, 12);
+  CHECK(primary_calls == 1);
+  CHECK(fallback_calls == 1);
+  CHECK(same(0, 3) == Real(12345));
+  CHECK(same.block(1, 3, 11, 3).array().isNaN().all());
+  CHECK(double((same.leftCols(3) - truth.take.data().leftCols(3)).cwiseAbs().maxCoeff()) < tolerance<Real>() * 10);
+  // A fallback that makes them: B's rows 1 … 11 are the fallback's, row 0 the primary's.
+  int calls = 0;
+  const splice::with_fallback<only_marker_a, splice::interpolated<interp::linear<double>>> filled{.primary = {&calls}};
+  const auto made = filled.transition(a, b, 12);
+  CHECK(made(0, 3) == Real(12345));
+  CHECK(double((made.block(1, 3, 11, 3) - truth.take.data().block(1, 3, 11, 3)).cwiseAbs().maxCoeff()) < tolerance<Real>() * 10);
+  CHECK(!made.hasNaN());
+  // A primary that makes everything: the fallback is not run.
+  int linear_calls = 0;
+  const splice::with_fallback<splice::interpolated<interp::linear<double>>, only_marker_a> complete{.fallback = {&linear_calls}};
+  CHECK(!complete.transition(a, b, 12).hasNaN());
+  CHECK(linear_calls == 0);
+}
+
+namespace {
+
+/// Markers RHAND, LHAND, LELB (300 mm below LHAND, moving with it) and HEAD (still). RHAND
+/// signs in both signs (never near its lowest at a junction); LHAND is lifted to 1000 mm in the sign that has it up
+/// and rests at 0 in the other, so it leaves or joins the sentence at the junction.
+template <class Real>
+sign<Real> one_hand_sign(bool lifted, index_type frames, index_type rest_rows) {
+  clip<Real> c({"RHAND", "LHAND", "LELB", "HEAD"}, frames, time_base{100.0, 1});
+  for (index_type r = 0; r < frames; ++r) {
+    const double t = double(r) / 10;
+    const double dip = (double(r) - 25) / 8; // RHAND at its lowest at row 25, 200 mm higher at every junction row
+    c.set_position(r, 0, Eigen::Vector3d(300 + 2 * double(r), 50 * std::sin(t), 900 + 200 * (1 - std::exp(-dip * dip))).cast<Real>());
+    // Lifted: rest for rest_rows, then up at 1000 (a smooth rise over 20 rows).
+    const double s = std::clamp(double(r - rest_rows) / 20, 0.0, 1.0);
+    const double lift = lifted ? 1000 * s * s * (3 - 2 * s) : 0;
+    const Eigen::Vector3d l(-300, 0, lift);
+    c.set_position(r, 1, l.cast<Real>());
+    c.set_position(r, 2, (l - Eigen::Vector3d(0, 0, 300)).cast<Real>());
+    c.set_position(r, 3, Eigen::Vector3d(0, 0, 1500).cast<Real>());
+  }
+  // The lifted sign starts with the hand up; its take keeps the rest before (as trim does).
+  return sign<Real>{std::move(c), lifted ? rest_rows + 30 : 0, frames};
+}
+
+} // namespace
+
+TEST_CASE_TEMPLATE("concatenate: a leaving or joining hand on its own timing", Real, float, double) {
+  const auto up = one_hand_sign<Real>(true, 120, 10), down = one_hand_sign<Real>(false, 80, 10);
+  splice::concatenate_options off;
+  off.align = false;
+  off.hands = {"RHAND", "LHAND"};
+  auto on = off;
+  on.resting_hands_own_timing = true;
+  const splice::minimum_jerk policy{};
+  const splice::duration::distance_rate rate{};
+  for (const bool leaving : {true, false}) {
+    CAPTURE(leaving);
+    const std::vector<sign<Real>> signs = leaving ? std::vector<sign<Real>>{up, down} : std::vector<sign<Real>>{down, up};
+    const auto before = splice::concatenate(signs, policy, rate, off);
+    const auto after = splice::concatenate(signs, policy, rate, on);
+    REQUIRE(before.clip.frames() == after.clip.frames());
+    const auto& tp = after.parts[1];
+    const index_type n = tp.end - tp.begin;
+    // RHAND's travel (its circle's chord) sets the junction; LHAND's metre asks for more.
+    const index_type own = std::min<index_type>(rate.frames(splice::junction{1000, 100}), n + 40);
+    CHECK(n < own);
+    bool noted = false;
+    for (const auto& note : after.notes)
+      noted = noted || note.find("LHAND, LELB on their own timing: " + std::to_string(own) + " frames, " + std::to_string(own - n) +
+                                 (leaving ? " into sign 2" : " from the end of sign 1")) != std::string::npos;
+    CHECK(noted);
+    const auto& d0 = before.clip.data();
+    const auto& d1 = after.clip.data();
+    // RHAND and HEAD are untouched; LHAND and LELB move together over `own` frames.
+    CHECK((d0.leftCols(3) - d1.leftCols(3)).cwiseAbs().maxCoeff() == Real(0));
+    CHECK((d0.rightCols(3) - d1.rightCols(3)).cwiseAbs().maxCoeff() == Real(0));
+    const index_type first = leaving ? tp.begin : tp.end - own, last = first + own;
+    for (index_type r = 0; r < d1.rows(); ++r) {
+      CAPTURE(r);
+      const bool moved = r >= first && r < last;
+      if (!moved) CHECK((d1.block(r, 3, 1, 6) - d0.block(r, 3, 1, 6)).cwiseAbs().maxCoeff() == Real(0));
+      CHECK(double((d1.block(r, 3, 1, 3) - d1.block(r, 6, 1, 3)).norm()) == doctest::Approx(300).epsilon(1e-5));
+    }
+    // Slower: the peak speed of LHAND over the longer movement is lower, and it is continuous.
+    auto peak = [](const auto& d) {
+      double v = 0;
+      for (index_type r = 1; r < d.rows(); ++r) v = std::max(v, double((d.block(r, 3, 1, 3) - d.block(r - 1, 3, 1, 3)).norm()));
+      return v;
+    };
+    CHECK(peak(d1) < 0.6 * peak(d0));
+    // Off by default: the layout is the signs' own rows.
+    const auto by_default = splice::concatenate(signs, policy, rate, [&] {
+      auto o = off;
+      o.resting_hands_own_timing = splice::concatenate_options{}.resting_hands_own_timing;
+      return o;
+    }());
+    CHECK((by_default.clip.data() - d0).cwiseAbs().maxCoeff() == Real(0));
+  }
+}

@@ -10,6 +10,7 @@
 #include "gapless/splice/boundaries.hpp"
 #include "gapless/splice/concatenate.hpp"
 #include "gapless/splice/duration.hpp"
+#include "gapless/splice/fallback.hpp"
 #include "gapless/splice/motion.hpp"
 #include "gapless/splice/rigid_projected.hpp"
 #include "gapless/splice/sign.hpp"

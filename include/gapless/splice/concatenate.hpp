@@ -34,6 +34,15 @@ struct concatenate_options {
   /// of one hand), moves at its own pace and does not set the duration — unless every hand
   /// rests. 0: every hand counts.
   double resting_lift_mm = 50;
+  /// A leaving or joining hand (resting at b's start or at a's end, as `resting_lift_mm` says)
+  /// moves on its own duration, the duration model's for its own travel, when that is longer
+  /// than the junction's: a leaving hand goes on moving into the next sign, a joining one starts
+  /// during the previous sign, as a signer's free hand does. The markers that go with it are those
+  /// nearer to it than to any other hand at both ends of the junction that travel at least
+  /// `own_timing_min_travel_mm` across it (its wrist, elbow, fingers). The overlap is at most half
+  /// the sign's frames. false: every marker ends the transition together.
+  bool resting_hands_own_timing = false;
+  double own_timing_min_travel_mm = 20;
   /// The longest transition (s) a duration model may ask for; a longer one is refused before
   /// any frame is made, naming the junction, the travel and the duration asked for. The
   /// thesis's rule (30 frames per 200 mm at 100 Hz) gives 1.5 s for a metre of hand travel,
@@ -110,6 +119,48 @@ std::size_t make_unmade(typename clip<Real>::matrix& made, const sign<Real>& a, 
   return straight;
 }
 
+/// One hand's own timing at a junction (concatenate_options::resting_hands_own_timing): the
+/// markers that move with it, its own frames, and whether it leaves (rests at b's start) or
+/// joins (rests at a's end).
+struct own_timing {
+  std::vector<index_type> markers;
+  index_type frames = 0;
+  bool leaving = true;
+};
+
+/// The hands at the junction from a to b (`frames` long) that rest at one end and whose own
+/// travel asks `duration` for more frames than `frames`, with the markers that go with them.
+template <std::floating_point Real, class Duration>
+std::vector<own_timing> own_timings(const sign<Real>& a, const sign<Real>& b, index_type frames, const std::vector<index_type>& hands,
+                                    const Duration& duration, const concatenate_options& o) {
+  std::vector<own_timing> out;
+  if (!o.resting_hands_own_timing) return out;
+  for (index_type h : hands) {
+    const auto [h0, h1] = junction_ends(a, b, h);
+    if (!h0.allFinite() || !h1.allFinite()) continue;
+    const bool rests_a = rests_at(a, a.end - 1, h, o), rests_b = rests_at(b, b.begin, h, o);
+    if (rests_a == rests_b) continue; // moving at both ends, or resting at both
+    const sign<Real>& longer = rests_b ? b : a;
+    const index_type own = std::min(duration.frames(junction{(h1 - h0).norm(), a.take.rate()}), frames + longer.frames() / 2);
+    if (own <= frames) continue;
+    own_timing t{{}, own, rests_b};
+    for (index_type m = 0; m < a.take.markers(); ++m) {
+      const auto [p0, p1] = junction_ends(a, b, m);
+      if (!p0.allFinite() || !p1.allFinite() || (p1 - p0).norm() < o.own_timing_min_travel_mm) continue;
+      bool nearest = true;
+      for (index_type g : hands) {
+        if (g == h) continue;
+        const auto [g0, g1] = junction_ends(a, b, g);
+        if ((g0.allFinite() && (p0 - g0).norm() < (p0 - h0).norm()) || (g1.allFinite() && (p1 - g1).norm() < (p1 - h1).norm()))
+          nearest = false;
+      }
+      if (nearest) t.markers.push_back(m);
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
 inline std::string name_list(const std::vector<std::string>& names, const std::vector<index_type>& markers,
                              std::size_t shown = 6) {
   std::string out;
@@ -169,6 +220,7 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
                                                                         : static_cast<index_type>(longest_frames);
 
   std::vector<index_type> gaps(ready.size(), 0);
+  std::vector<std::vector<detail::own_timing>> own(ready.size());
   std::vector<std::string> notes;
   index_type total = ready[0].frames();
   for (std::size_t i = 1; i < ready.size(); ++i) {
@@ -209,6 +261,11 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
                     (seen ? "hands travel " + detail::fixed(travel) + " mm" : std::string("no hand marker valid at both ends")) +
                     (!resting.empty() && !all_rest ? " (" + resting + " resting at one end, not counted)" : "") + "; " +
                     std::to_string(n) + " frames of " + policy_name(transition));
+    own[i] = detail::own_timings(ready[i - 1], ready[i], n, hands, duration, o);
+    for (const auto& t : own[i])
+      notes.push_back("junction " + std::to_string(i) + ": " + detail::name_list(names, t.markers) + " on their own timing: " +
+                      std::to_string(t.frames) + " frames, " + std::to_string(t.frames - n) + (t.leaving ? " into sign " : " from the end of sign ") +
+                      std::to_string(t.leaving ? i + 1 : i));
   }
 
   sentence<Real> out{gapless::clip<Real>(names, total, time_base{ready[0].take.rate(), 1}), {}, {}, std::move(notes)};
@@ -259,6 +316,22 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
     for (index_type r = s.begin; r < s.end; ++r) out.sources.push_back({static_cast<int>(i), r});
     row += s.frames();
   }
+  // Hands on their own timing: the transition remade over their own frames, from a's end (or
+  // as many rows before it) to b's start (or as many rows after it), for their markers only.
+  for (std::size_t i = 1; i < ready.size(); ++i)
+    for (const auto& t : own[i]) {
+      const index_type n = gaps[i], extra = t.frames - n;
+      const auto& tp = out.parts[2 * i - 1];
+      const sign<Real>& a = ready[i - 1];
+      const sign<Real>& b = ready[i];
+      const auto made = t.leaving ? transition.transition(a, sign<Real>{b.take, b.begin + extra, b.end}, t.frames)
+                                  : transition.transition(sign<Real>{a.take, a.begin, a.end - extra}, b, t.frames);
+      const index_type first = t.leaving ? tp.begin : tp.begin - extra;
+      for (index_type m : t.markers) {
+        const auto block = made.middleCols(3 * m, 3);
+        if (block.array().isFinite().all()) out.clip.data().block(first, 3 * m, t.frames, 3) = block;
+      }
+    }
   return out;
 }
 
