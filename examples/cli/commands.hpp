@@ -78,10 +78,13 @@ double default_max_transition_seconds();
 struct splice_args {
   std::vector<std::string> in, ranges;
   std::string out, method = "auto", duration = "distance", annotations;
+  std::string space = "markers";  ///< markers, or rotation (a skeleton's joint rotations)
+  std::string template_name;      ///< --space rotation: the skeleton template (empty: chosen for the first take)
   boundary_settings bounds;
   index_type frames = -1, context = 0;
   double arch = 0.1, max_transition = default_max_transition_seconds();
   bool no_trim = false, no_align = false, rotate = false, rigid = false;
+  bool own_timing = false; ///< a leaving or joining hand moves on its own duration
   bool arch_given = false; ///< --arch was on the command line (else it is fitted to the takes)
 };
 void run_splice(const splice_args& o);
@@ -102,7 +105,9 @@ void run_synth(const synth_args& o);
 struct demo_args {
   std::string dir;
   std::uint64_t seed = 1;
-  std::string methods = "linear,spline,makima,minimum-jerk,cross-fade,auto";
+  /// Marker-space methods by name, rotation-space ones as "rotation-" + name (rotation_transitions.hpp).
+  std::string methods = "linear,spline,makima,minimum-jerk,cross-fade,auto,rotation-slerp,rotation-squad,rotation-c2";
+  bool own_timing = false; ///< splice with concatenate_options::resting_hands_own_timing
 };
 void run_demo(const demo_args& o);
 

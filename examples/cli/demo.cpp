@@ -2,7 +2,9 @@
 // gapless demo OUTDIR [--seed N] [--methods A,B,...] — the whole mission on the synthetic
 // signer: synth → clean → segment → splice every noun + adjective pair with several
 // transition policies → compare each with the natural take; C3D files, a JSON report,
-// SVG figures and HTML players in OUTDIR, and the comparison table on the terminal.
+// SVG figures and HTML players in OUTDIR, and the comparison table on the terminal. A skeleton
+// calibrated to the first take makes the rotation-space transitions ("rotation-c2", ...) and
+// carries every spliced sentence as BVH.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +27,10 @@
 #include "json_text.hpp"
 #include "methods.hpp"
 #include "plot.hpp"
+#include "rotation_transitions.hpp"
 #include "segment.hpp"
+#include "skeleton_bvh.hpp"
+#include "skeleton_solve.hpp"
 #include "synth_files.hpp"
 #include "transitions.hpp"
 #include "view.hpp"
@@ -77,10 +82,10 @@ void print_table(std::ostream& os, const std::vector<std::string>& methods, cons
                  std::size_t pairs) {
   os << "\nSpliced vs natural, mean over " << pairs << " noun + adjective pairs (lower is better; SPARC and LDLJ: "
         "closer to the natural take's is better)\n\n";
-  os << std::left << std::setw(18) << "method" << std::right << std::setw(10) << "mean mm" << std::setw(10) << "DTW mm"
+  os << std::left << std::setw(20) << "method" << std::right << std::setw(10) << "mean mm" << std::setw(10) << "DTW mm"
      << std::setw(10) << "max mm" << std::setw(11) << "|dT| s" << std::setw(11) << "peak v" << std::setw(11)
      << "dSPARC" << std::setw(10) << "dLDLJ" << std::setw(11) << "rigid mm" << '\n';
-  os << std::string(102, '-') << '\n';
+  os << std::string(104, '-') << '\n';
   for (const auto& method : methods) {
     double mean = 0, dtw = 0, max = 0, dt = 0, peak = 0, sparc = 0, ldlj = 0, rigid = 0;
     std::size_t n = 0;
@@ -99,7 +104,7 @@ void print_table(std::ostream& os, const std::vector<std::string>& methods, cons
     }
     if (n == 0) continue;
     const double k = 1.0 / double(n);
-    os << std::left << std::setw(18) << method << std::right << std::fixed << std::setprecision(1) << std::setw(10)
+    os << std::left << std::setw(20) << method << std::right << std::fixed << std::setprecision(1) << std::setw(10)
        << mean * k << std::setw(10) << dtw * k << std::setw(10) << max * k << std::setprecision(3) << std::setw(11)
        << dt * k << std::setprecision(2) << std::setw(11) << peak * k << std::setprecision(3) << std::setw(11)
        << sparc * k << std::setw(10) << ldlj * k << std::setprecision(2) << std::setw(11) << rigid * k << '\n';
@@ -109,17 +114,41 @@ void print_table(std::ostream& os, const std::vector<std::string>& methods, cons
         "rigid: drift of marker pairs that are rigid in the natural take.\n";
 }
 
+/// The prefix of a rotation-space method in --methods.
+constexpr std::string_view rotation_prefix = "rotation-";
+
+/// The rotation-space method `method` names ("rotation-c2": "c2"), or empty for a marker-space one.
+std::string rotation_method(const std::string& method) {
+  return method.starts_with(rotation_prefix) ? method.substr(rotation_prefix.size()) : std::string();
+}
+
+/// Every method --methods may name, for its errors.
+std::vector<std::string> demo_method_names() {
+  auto out = transition_names;
+  for (const auto& m : rotation_transition_names()) out.push_back(std::string(rotation_prefix) + m);
+  return out;
+}
+
+/// `take` moved by `body` as a BVH file at `out` (millimetres).
+void write_bvh(const skeleton::body<double>& body, const clip<double>& take, const fs::path& out) {
+  const auto exported = to_bvh(body, solve_take(body, take), 1.0 / take.rate(), 1.0);
+  std::ofstream file(out, std::ios::binary);
+  file << bvh::write(exported.document, 6);
+  if (!file.flush()) throw usage_error("cannot write \"" + out.string() + "\"");
+}
+
 } // namespace
 
 void run_demo(const demo_args& o) {
   const auto started = std::chrono::steady_clock::now();
   const fs::path dir = o.dir, takes_dir = dir / "takes", clean_dir = dir / "clean", spliced_dir = dir / "spliced";
   const auto methods = split_names(o.methods);
+  const auto known = demo_method_names();
   if (methods.empty())
-    throw usage_error("--methods names no method; give one or more of " + joined(transition_names) + ", comma-separated");
+    throw usage_error("--methods names no method; give one or more of " + joined(known) + ", comma-separated");
   for (std::size_t i = 0; i < methods.size(); ++i) {
-    if (std::find(transition_names.begin(), transition_names.end(), methods[i]) == transition_names.end())
-      throw usage_error("--methods: unknown method \"" + methods[i] + "\"; the methods are " + joined(transition_names));
+    if (std::find(known.begin(), known.end(), methods[i]) == known.end())
+      throw usage_error("--methods: unknown method \"" + methods[i] + "\"; the methods are " + joined(known));
     if (std::find(methods.begin(), methods.begin() + static_cast<std::ptrdiff_t>(i), methods[i]) != methods.begin() + static_cast<std::ptrdiff_t>(i))
       throw usage_error("--methods names " + methods[i] + " twice; name each method once");
   }
@@ -179,7 +208,20 @@ void run_demo(const demo_args& o) {
   std::cout << "[segment] signs found in every take; at most " << worst << (worst == 1 ? " frame" : " frames")
             << " from where the signer signed them\n";
 
-  // 4–5. Splice every pair with every method; compare with the natural take.
+  // 4. The signer's skeleton: the built-in template that fits, calibrated to the first
+  // isolated sign's take; it makes the rotation-space transitions and the BVH files.
+  const auto first_sign = std::find_if(session.begin(), session.end(), [](const auto& t) { return t.signs.size() == 1; });
+  const auto& calibration_take = clean.at(first_sign->name);
+  const auto body = calibrate_take(choose_template("", &calibration_take, first_sign->name), calibration_take, -1);
+  std::cout << "[skeleton] " << body.skeleton.name << " calibrated on " << first_sign->name << ": " << body.skeleton.joint_count()
+            << " joints, " << body.skeleton.marker_count() << " markers, marker RMS " << std::fixed << std::setprecision(2)
+            << body.rms_mm << " mm\n" << std::defaultfloat << std::setprecision(6);
+  splice::concatenate_options splice_options;
+  splice_options.resting_hands_own_timing = o.own_timing;
+  const fs::path bvh_dir = dir / "bvh";
+  fs::create_directories(bvh_dir);
+
+  // 5. Splice every pair with every method; compare with the natural take.
   std::vector<result_row> rows;
   json results = json::array();
   for (const auto& [noun, adjective] : synth::natural_pairs()) {
@@ -191,10 +233,14 @@ void run_demo(const demo_args& o) {
     metrics::compare_options co;
     co.speed_markers = {"RHAND", "LHAND"};
     for (const auto& method : methods) {
-      const auto s =
-          concatenate_signs(two, transition_named(method, transition_settings{}), splice::duration::distance_rate{});
+      const auto in_rotation = rotation_method(method);
+      const auto s = concatenate_signs(two,
+                                       in_rotation.empty() ? transition_named(method, transition_settings{})
+                                                           : rotation_transition_named(in_rotation, body.skeleton, transition_settings{}),
+                                       splice::duration::distance_rate{}, splice_options);
       const fs::path out = spliced_dir / (pair + "." + method + ".c3d");
       c3d::write(recording_of(s.clip), out);
+      write_bvh(body.skeleton, s.clip, bvh_dir / (pair + "." + method + ".bvh"));
       auto annotations = sentence_json(s, takes, two);
       annotations["method"] = method;
       annotations["output"] = out.string();
@@ -216,7 +262,7 @@ void run_demo(const demo_args& o) {
     }
   }
   std::cout << "[splice] " << synth::natural_pairs().size() << " pairs × " << methods.size() << " methods into "
-            << spliced_dir.string() << '\n';
+            << spliced_dir.string() << ", as BVH in " << bvh_dir.string() << '\n';
 
   // 6. Figures: every pair spliced (by `auto` when it ran) against the natural take, and
   // the repair of the marker that lost most samples.

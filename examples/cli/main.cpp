@@ -3,6 +3,7 @@
 // compiles CLI11 (docs/design/build_time.md): it declares every subcommand's options and
 // flags, checks their values, reads them into the structs of commands.hpp and calls the
 // subcommand's run_* function.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -24,6 +25,7 @@
 #include "checks.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "rotation_transitions.hpp"
 #include "transitions.hpp"
 
 namespace gapless::cli {
@@ -194,9 +196,22 @@ void add_splice(CLI::App& app) {
   auto* sub = app.add_subcommand("splice", "Splice signs recorded one by one into a sentence, with transitions between them");
   sub->add_option("IN", o->in, "C3D takes, one sign each, in sentence order (at least two)")->required()->expected(2, -1);
   sub->add_option("-o,--output", o->out, "C3D file to write (never one of the inputs)")->required();
-  sub->add_option("--method", o->method, "Transition policy")
-      ->check(CLI::IsMember(transition_names))
+  std::vector<std::string> methods = transition_names;
+  for (const auto& m : rotation_transition_names())
+    if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+  sub->add_option("--method", o->method,
+                  "Transition policy: in marker space " + joined(transition_names) + "; with --space rotation " +
+                      joined(rotation_transition_names()))
+      ->check(CLI::IsMember(methods))
       ->capture_default_str();
+  sub->add_option("--space", o->space,
+                  "markers: interpolate every marker; rotation: calibrate a skeleton to the first take and interpolate "
+                  "its joint rotations (markers by forward kinematics)")
+      ->check(CLI::IsMember({"markers", "rotation"}))
+      ->capture_default_str();
+  sub->add_option("--template", o->template_name,
+                  "With --space rotation: the skeleton template (built-in name, \"proposed\", or a JSON file); default: "
+                  "the built-in one whose markers the first take has, else one proposed from it");
   auto* frames = sub->add_option("--frames", o->frames, "Transition length in frames (a fixed duration)")
                      ->check(whole_number("frames", 0));
   sub->add_option("--duration", o->duration,
@@ -223,6 +238,9 @@ void add_splice(CLI::App& app) {
   sub->add_flag("--no-align", o->no_align, "Do not move each take onto the previous one");
   sub->add_flag("--rotate", o->rotate, "Also turn each take about the vertical to face as the previous one");
   sub->add_flag("--rigid", o->rigid, "Keep the lengths of marker pairs that are rigid in the signs");
+  sub->add_flag("--own-timing", o->own_timing,
+                "A hand that leaves or joins the sentence (resting at one end) moves on the duration of its own travel, "
+                "into the next sign or from the previous one");
   add_boundary_options(*sub, o->bounds);
   sub->add_option("--annotations", o->annotations,
                   "Write JSON: the sentence's parts (sign / transition) and every frame's source");
@@ -264,7 +282,12 @@ void add_demo(CLI::App& app) {
                                          "splice every pair with several methods, compare with the natural takes");
   sub->add_option("OUTDIR", o->dir, "Folder for every output (created if missing)")->required();
   sub->add_option("--seed", o->seed, "Seed of the synthetic session")->check(whole_number("", 0))->capture_default_str();
-  sub->add_option("--methods", o->methods, "Transition methods to compare, comma-separated")->capture_default_str();
+  sub->add_option("--methods", o->methods,
+                  "Transition methods to compare, comma-separated: those of gapless splice, and rotation-space ones as "
+                  "rotation-NAME (rotation-slerp, rotation-c2, ...)")
+      ->capture_default_str();
+  sub->add_flag("--own-timing", o->own_timing,
+                "Splice as gapless splice --own-timing does: a leaving or joining hand on the duration of its own travel");
   sub->callback([o] { run_demo(*o); });
 }
 

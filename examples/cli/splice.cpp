@@ -1,12 +1,17 @@
 // SPDX-License-Identifier: MIT
 // gapless splice [--method M] [--frames N | --duration fixed|distance|fitts] [--max-transition S]
 //                [--context K] [--arch R] [--no-trim] [--no-align] [--rotate] [--rigid] [--hands A,B]
-//                [--range FIRST:LAST ...] [--annotations FILE.json] A.c3d B.c3d [C.c3d ...] -o OUT.c3d
-// — signs recorded one by one into one sentence, with a transition between each pair.
+//                [--space markers|rotation] [--template T] [--range FIRST:LAST ...] [--annotations FILE.json]
+//                A.c3d B.c3d [C.c3d ...] -o OUT.c3d
+// — signs recorded one by one into one sentence, with a transition between each pair, made
+// from the markers or (--space rotation) from a skeleton calibrated to the first take.
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +24,9 @@
 #include "commands.hpp"
 #include "json_text.hpp"
 #include "methods.hpp"
+#include "rotation_transitions.hpp"
 #include "segment.hpp"
+#include "skeleton_solve.hpp"
 #include "transitions.hpp"
 
 namespace gapless::cli {
@@ -46,12 +53,53 @@ void print_hands(const clip<double>& take, const std::string& file, const std::v
   std::cout << file << ": hands " << choice.describe(take) << '\n';
 }
 
+/// --method against --space, before any work.
+void check_method(const splice_args& o) {
+  const bool rotation = o.space == "rotation";
+  const auto& names = rotation ? rotation_transition_names() : transition_names;
+  if (std::find(names.begin(), names.end(), o.method) == names.end())
+    throw usage_error("--method " + o.method + " is not a method " + (rotation ? "in rotation space" : "in marker space") +
+                      (rotation ? "; with --space rotation the methods are " : "; add --space rotation for it, or use one of ") +
+                      joined(names));
+  if (rotation && o.rigid) throw usage_error("--rigid: a transition in rotation space keeps every segment rigid already; drop --rigid");
+  if (!rotation && !o.template_name.empty())
+    throw usage_error("--template " + o.template_name + ": a template is only used with --space rotation");
+}
+
+/// The skeleton of --space rotation: `o.template_name` (or the built-in template that fits,
+/// else a proposed one) calibrated to the first take; what it lacks of each take, printed.
+skeleton::body<double> rotation_body(const splice_args& o, const std::vector<c3d::recording>& recs) {
+  const auto t = choose_template(o.template_name, &recs[0].points, o.in[0]);
+  const auto cal = calibrate_take(t, recs[0].points, -1);
+  std::cout << "skeleton: " << t.name << " calibrated on " << o.in[0] << ": " << cal.skeleton.joint_count() << " joints, "
+            << cal.skeleton.marker_count() << " markers, marker RMS " << splice::detail::fixed(cal.rms_mm, 2) << " mm\n";
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    const auto& take = recs[i].points;
+    const auto columns = skeleton::marker_columns(cal.skeleton, take);
+    if (std::all_of(columns.begin(), columns.end(), [](index_type c) { return c < 0; }))
+      throw usage_error("\"" + o.in[i] + "\" has none of the " + std::to_string(columns.size()) + " markers of the skeleton calibrated on \"" +
+                        o.in[0] + "\"; splice takes of one subject and marker set, or use --space markers");
+    std::vector<std::string> others;
+    for (index_type m = 0; m < take.markers(); ++m)
+      if (take.is_position(m) && std::find(columns.begin(), columns.end(), m) == columns.end()) others.push_back(take.marker_name(m));
+    if (!others.empty())
+      std::cout << o.in[i] << ": " << others.size() << " markers not on the skeleton (" << joined(others)
+                << "): their transitions are made in marker space (not-a-knot spline)\n";
+  }
+  return cal.skeleton;
+}
+
 } // namespace
 
 double default_max_transition_seconds() { return splice::concatenate_options{}.max_transition_seconds; }
 
 void run_splice(const splice_args& o) {
-  check_files(o.in, {o.out, o.annotations});
+  check_method(o);
+  std::error_code ec;
+  const bool template_file = !o.template_name.empty() && std::filesystem::exists(o.template_name, ec);
+  auto inputs = o.in;
+  if (template_file) inputs.push_back(o.template_name);
+  check_files(inputs, {o.out, o.annotations});
   if (!o.ranges.empty() && o.ranges.size() != 1 && o.ranges.size() != o.in.size())
     throw usage_error(std::to_string(o.ranges.size()) + " --range options for " + std::to_string(o.in.size()) +
                       " takes; give one for every take or one per take");
@@ -67,6 +115,8 @@ void run_splice(const splice_args& o) {
   const auto hands = resolve_markers(recs[0].points, split_names(o.bounds.hands), "--hands", o.in[0]);
   const axis vertical = o.bounds.options(recs[0].points).vertical_axis;
   for (std::size_t i = 0; i < recs.size(); ++i) print_hands(recs[i].points, o.in[i], hands, vertical);
+  std::optional<skeleton::body<double>> body;
+  if (o.space == "rotation") body = rotation_body(o, recs);
   std::vector<splice::sign<double>> signs;
   nlohmann::json found = nlohmann::json::array();
   for (std::size_t i = 0; i < recs.size(); ++i) {
@@ -102,6 +152,7 @@ void run_splice(const splice_args& o) {
   co.alignment.vertical_axis = o.bounds.options(signs[0].take).vertical_axis;
   co.hands = hands;
   co.max_transition_seconds = o.max_transition;
+  co.resting_hands_own_timing = o.own_timing;
   const auto duration = [&]() -> splice::any_duration {
     if (o.frames >= 0) return splice::duration::fixed{o.frames};
     if (o.duration == "fixed") return splice::duration::fixed{};
@@ -114,7 +165,8 @@ void run_splice(const splice_args& o) {
               << " mm) s, fitted to " << fit.samples << " movements (rms " << fit.rms_s << " s)\n";
     return fit.law;
   }();
-  const auto s = concatenate_signs(signs, transition_named(o.method, ts), duration, co);
+  const auto transition = body ? rotation_transition_named(o.method, *body, ts) : transition_named(o.method, ts);
+  const auto s = concatenate_signs(signs, transition, duration, co);
   for (const auto& n : s.notes) std::cout << n << '\n';
   save(recording_of(s.clip), o.in[0], o.out);
   std::cout << "wrote " << o.out << ": " << s.clip.frames() << " frames (" << std::fixed << std::setprecision(2)
@@ -123,6 +175,7 @@ void run_splice(const splice_args& o) {
     auto j = sentence_json(s, o.in, signs);
     j["output"] = o.out;
     j["method"] = o.method;
+    j["space"] = o.space;
     j["boundaries"] = found;
     std::ofstream file(o.annotations);
     file << json_text(j, 2) << '\n';

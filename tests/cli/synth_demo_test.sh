@@ -51,6 +51,39 @@ check "demo: figures of every pair spliced vs natural, and of a repair, as SVG" 
 check "demo: a self-contained player of every pair, spliced beside natural" bash -c \
   "[ \$(ls '$work/demo/players'/*.html | wc -l) -eq 6 ] && grep -q 'spliced (spline)' '$work/demo/players/cat-black.html' &&
    ! grep -Eq '(src|href)=\"?https?:' '$work/demo/players/cat-black.html'"
+check "demo --methods with a rotation-space one: its rows, and every spliced sentence as BVH" bash -c \
+  "'$gapless' demo '$work/rdemo' --seed 2 --methods spline,rotation-squad > '$work/rdemo.txt' &&
+   grep -q '^rotation-squad ' '$work/rdemo.txt' && grep -q '^\[skeleton\] thesis-41 calibrated on ' '$work/rdemo.txt' &&
+   [ \$(ls '$work/rdemo/bvh'/*.bvh | wc -l) -eq 12 ] &&
+   $py -c 'import json,re
+d=json.load(open(\"$work/rdemo/report.json\"))
+assert {r[\"method\"] for r in d[\"results\"]}=={\"spline\",\"rotation-squad\"}
+for r in d[\"results\"]:
+    assert 0 < r[\"mean_mm\"] < 100, r
+    b=open(r[\"spliced\"].replace(\"/spliced/\",\"/bvh/\").replace(\".c3d\",\".bvh\")).read()
+    assert b.startswith(\"HIERARCHY\") and \"MOTION\" in b, r
+    a=json.load(open(r[\"spliced\"].replace(\".c3d\",\".json\")))
+    frames=int(re.search(r\"Frames:\\s*(\\d+)\", b).group(1))
+    assert frames==len(a[\"sources\"]), (frames, len(a[\"sources\"]))'"
+check "splice --space rotation: a skeleton calibrated to the first take, the transition by squad in rotation space" bash -c \
+  "'$gapless' splice --space rotation --method squad '$work/rdemo/clean/cat.c3d' '$work/rdemo/clean/black.c3d' -o '$work/cb.c3d' \
+     --annotations '$work/cb.json' > '$work/cb.txt' &&
+   grep -q '^skeleton: thesis-41 calibrated on .*cat.c3d: 19 joints, 41 markers' '$work/cb.txt' &&
+   grep -q '^junction 1: .* frames of squad in rotation space$' '$work/cb.txt' &&
+   $py -c 'import json; a=json.load(open(\"$work/cb.json\")); assert a[\"space\"]==\"rotation\" and a[\"method\"]==\"squad\", a'"
+check "splice --space rotation --method euler-zxy and auto run" bash -c \
+  "'$gapless' splice --space rotation --method euler-zxy '$work/rdemo/clean/cat.c3d' '$work/rdemo/clean/black.c3d' -o '$work/cbe.c3d' |
+     grep -q 'frames of Euler lerp in rotation space' &&
+   '$gapless' splice --space rotation --method auto '$work/rdemo/clean/cat.c3d' '$work/rdemo/clean/black.c3d' -o '$work/cba.c3d' |
+     grep -q 'frames of auto'"
+fails_with "splice: a rotation-space method needs --space rotation" "add --space rotation" \
+  "$gapless" splice --method c2 "$work/rdemo/clean/cat.c3d" "$work/rdemo/clean/black.c3d" -o "$work/x.c3d"
+fails_with "splice --space rotation refuses a marker-space method" "not a method in rotation space" \
+  "$gapless" splice --space rotation --method spline "$work/rdemo/clean/cat.c3d" "$work/rdemo/clean/black.c3d" -o "$work/x.c3d"
+fails_with "splice --template needs --space rotation" "only used with --space rotation" \
+  "$gapless" splice --template thesis-41 "$work/rdemo/clean/cat.c3d" "$work/rdemo/clean/black.c3d" -o "$work/x.c3d"
+fails_with "splice --space rotation --rigid is refused" "rigid already" \
+  "$gapless" splice --space rotation --method c2 --rigid "$work/rdemo/clean/cat.c3d" "$work/rdemo/clean/black.c3d" -o "$work/x.c3d"
 fails_with "demo refuses an unknown method" "unknown method" "$gapless" demo "$work/bad" --methods spline,nope
 fails_with "synth needs a folder" "OUTDIR" "$gapless" synth
 
