@@ -7,11 +7,12 @@ find_package(GSL QUIET)
 
 file(GLOB gapless_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 if(NOT TARGET gapless_synth) # built with the examples
-  list(REMOVE_ITEM gapless_bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/skeleton_bench.cpp)
+  list(REMOVE_ITEM gapless_bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/skeleton_bench.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/rotation_bench.cpp)
 endif()
 add_executable(gapless-bench ${gapless_bench_sources})
 target_link_libraries(gapless-bench PRIVATE gapless::gapless benchmark::benchmark_main Threads::Threads)
-# The synthetic signer (examples/synth) drives the inverse-kinematics benchmark.
+# The synthetic signer (examples/synth) drives the inverse-kinematics and rotation-space splice benchmarks.
 if(TARGET gapless_synth)
   target_link_libraries(gapless-bench PRIVATE gapless_synth)
 endif()
