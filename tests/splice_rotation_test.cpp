@@ -13,6 +13,7 @@
 #include <gapless/rotation/bspline_interpolant.hpp>
 #include <gapless/rotation/c2_spline_interpolant.hpp>
 #include <gapless/rotation/euler_lerp_interpolant.hpp>
+#include <gapless/rotation/minimum_jerk_interpolant.hpp>
 #include <gapless/rotation/slerp_interpolant.hpp>
 #include <gapless/rotation/squad_interpolant.hpp>
 #include <gapless/skeleton/calibrate.hpp>
@@ -45,10 +46,12 @@ using squad_space = splice::in_rotation_space<rot::squad_interpolant<double>>;
 using c2_space = splice::in_rotation_space<rot::c2_spline_interpolant<double>>;
 using bspline_space = splice::in_rotation_space<rot::bspline_interpolant<double>>;
 using euler_space = splice::in_rotation_space<rot::euler_lerp_interpolant<double>>;
+using jerk_space = splice::in_rotation_space<rot::minimum_jerk_interpolant<double>>;
 
 static_assert(splice::transition_policy<slerp_space, double>);
 static_assert(splice::transition_policy<slerp_space, float>);
 static_assert(splice::transition_policy<c2_space, double>);
+static_assert(splice::transition_policy<jerk_space, double>);
 static_assert(splice::transition_policy<splice::in_rotation_space<rot::squad_interpolant<double>, interp::linear<double>>, double>);
 
 namespace {
@@ -276,6 +279,9 @@ TEST_CASE("in_rotation_space: names, frames = 0, markers the body lacks, too lit
   CHECK(splice::policy_name(squad_space{}) == "squad in rotation space");
   CHECK(splice::default_rotation_context<rot::slerp_interpolant<double>> == 2);
   CHECK(splice::default_rotation_context<rot::c2_spline_interpolant<double>> == 0);
+  CHECK(std::string(jerk_space::name) == "minimum jerk in rotation space");
+  CHECK(splice::default_rotation_context<rot::minimum_jerk_interpolant<double>> ==
+        rot::minimum_jerk_interpolant<double>::options{}.derivative_knots);
 
   const auto body = two_segment_body();
   const auto take = constant_rate_take(body, 60, 20);
@@ -352,6 +358,9 @@ TEST_CASE("in_rotation_space: a constant angular velocity and a straight root pa
   check(slerp_space{.body = body, .ik = exact, .start = splice::ik_start::context_rows}, 1e-6);
   check(c2_space{.body = body, .ik = exact}, 1e-6);
   check(c2_space{.body = body, .context_frames = 3, .ik = exact}, 1e-6);
+  check(jerk_space{.body = body, .ik = exact}, 1e-6);
+  check(jerk_space{.body = body, .context_frames = 2, .ik = exact}, 1e-6);
+  check(jerk_space{.body = body, .ik = exact, .rotation_options = {.derivative_knots = 3}}, 1e-6);
   // Not asserted inside: squad's tangents are built in u, and the knot spacing here is uneven
   // (1 frame beside the gap of frames + 1); Euler angles of a constant rate are not linear.
   const double anything = std::numeric_limits<double>::infinity();
@@ -368,6 +377,8 @@ TEST_CASE("in_rotation_space on the synthetic signer: zero bone and segment drif
   const squad_space squad{.body = body};
   const c2_space c2{.body = body};
   const bspline_space bspline{.body = body};
+  const jerk_space jerk_rotation{.body = body};
+  const jerk_space jerk_rotation3{.body = body, .rotation_options = {.derivative_knots = 3}};
   const slerp_space slerp_context{.body = body, .start = splice::ik_start::context_rows};
   const c2_space c2_context{.body = body, .start = splice::ik_start::context_rows};
   const splice::interpolated<interp::cubic_spline<double>> spline{};
@@ -377,8 +388,16 @@ TEST_CASE("in_rotation_space on the synthetic signer: zero bone and segment drif
     std::string policy;
     std::map<index_type, std::vector<score>> by_frames;
   };
-  std::vector<std::string> order{slerp.name, squad.name, c2.name, bspline.name, "slerp, IK from context rows", "C2, IK from context rows",
-                                 "cubic spline (markers)", "minimum jerk (markers)"};
+  std::vector<std::string> order{slerp.name,
+                                 squad.name,
+                                 c2.name,
+                                 bspline.name,
+                                 jerk_rotation.name,
+                                 "minimum jerk, 3 derivative knots",
+                                 "slerp, IK from context rows",
+                                 "C2, IK from context rows",
+                                 "cubic spline (markers)",
+                                 "minimum jerk (markers)"};
   std::map<std::string, std::vector<std::pair<const junction_case*, score>>> results;
 
   std::printf("\n%-14s %6s  %-34s %8s %8s %9s %8s %8s\n", "pair", "frames", "policy", "rms mm", "max mm", "drift mm", "arm deg",
@@ -397,6 +416,8 @@ TEST_CASE("in_rotation_space on the synthetic signer: zero bone and segment drif
     add(squad.name, run_rotation(squad, c), true);
     add(c2.name, run_rotation(c2, c), true);
     add(bspline.name, run_rotation(bspline, c), true);
+    add(jerk_rotation.name, run_rotation(jerk_rotation, c), true);
+    add("minimum jerk, 3 derivative knots", run_rotation(jerk_rotation3, c), true);
     add("slerp, IK from context rows", run_rotation(slerp_context, c), true);
     add("C2, IK from context rows", run_rotation(c2_context, c), true);
     add("cubic spline (markers)", run_marker(spline, c), false);
@@ -406,6 +427,7 @@ TEST_CASE("in_rotation_space on the synthetic signer: zero bone and segment drif
     for (index_type i = 0; i < c.frames; ++i) times[static_cast<std::size_t>(i)] = double(i);
     CHECK(bone_drift(body, c2.junction(c.a, c.b, c.frames, std::span<const double>(times)).poses) < 1e-9);
     CHECK(bone_drift(body, squad.junction(c.a, c.b, c.frames, std::span<const double>(times)).poses) < 1e-9);
+    CHECK(bone_drift(body, jerk_rotation.junction(c.a, c.b, c.frames, std::span<const double>(times)).poses) < 1e-9);
   }
   // The means per policy and widening (0: the natural transition's own length).
   std::printf("\nmeans over the %zu pairs, by rows added to the natural transition (0, 16, 40)\n", pair_takes().size());
@@ -423,14 +445,19 @@ TEST_CASE("in_rotation_space on the synthetic signer: zero bone and segment drif
     }
     std::printf("\n");
   }
-  // Context rows per side (0: every sign row): how the default was chosen.
+  // Context rows per side (0: every sign row): how the default was chosen. Minimum jerk reads
+  // min(context, derivative_knots) rows per side at the junction, so it is also run at 3 and 9.
   std::printf("\ncontext rows per side: mean rms mm over all junctions\n%-34s", "policy");
-  const std::vector<index_type> contexts{2, 10, 0};
+  const std::vector<index_type> contexts{2, 3, 9, 10, 0};
   for (const auto k : contexts) std::printf(" %8ld", long(k));
   std::printf("\n");
-  auto context_row = [&](auto policy) {
+  auto context_row = [&](auto policy, bool every) {
     std::printf("%-34s", policy.name);
     for (const auto k : contexts) {
+      if (!every && (k == 3 || k == 9)) {
+        std::printf(" %8s", "-");
+        continue;
+      }
       policy.context_frames = k;
       double mm = 0;
       for (const auto& c : cases) mm += measure(c, policy.transition(c.a, c.b, c.frames), nullptr, false).rms_mm / double(cases.size());
@@ -438,8 +465,9 @@ TEST_CASE("in_rotation_space on the synthetic signer: zero bone and segment drif
     }
     std::printf("\n");
   };
-  context_row(squad);
-  context_row(c2);
+  context_row(squad, false);
+  context_row(c2, false);
+  context_row(jerk_rotation, true);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   MESSAGE("signer comparison took " << seconds << " s");
 }

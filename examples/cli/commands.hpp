@@ -106,7 +106,7 @@ struct demo_args {
   std::string dir;
   std::uint64_t seed = 1;
   /// Marker-space methods by name, rotation-space ones as "rotation-" + name (rotation_transitions.hpp).
-  std::string methods = "linear,spline,makima,minimum-jerk,cross-fade,auto,rotation-slerp,rotation-squad,rotation-c2";
+  std::string methods = "linear,spline,makima,minimum-jerk,cross-fade,auto,rotation-slerp,rotation-squad,rotation-c2,rotation-minimum-jerk";
   bool own_timing = false; ///< splice with concatenate_options::resting_hands_own_timing
 };
 void run_demo(const demo_args& o);

@@ -82,10 +82,10 @@ void print_table(std::ostream& os, const std::vector<std::string>& methods, cons
                  std::size_t pairs) {
   os << "\nSpliced vs natural, mean over " << pairs << " noun + adjective pairs (lower is better; SPARC and LDLJ: "
         "closer to the natural take's is better)\n\n";
-  os << std::left << std::setw(20) << "method" << std::right << std::setw(10) << "mean mm" << std::setw(10) << "DTW mm"
+  os << std::left << std::setw(22) << "method" << std::right << std::setw(10) << "mean mm" << std::setw(10) << "DTW mm"
      << std::setw(10) << "max mm" << std::setw(11) << "|dT| s" << std::setw(11) << "peak v" << std::setw(11)
      << "dSPARC" << std::setw(10) << "dLDLJ" << std::setw(11) << "rigid mm" << '\n';
-  os << std::string(104, '-') << '\n';
+  os << std::string(106, '-') << '\n';
   for (const auto& method : methods) {
     double mean = 0, dtw = 0, max = 0, dt = 0, peak = 0, sparc = 0, ldlj = 0, rigid = 0;
     std::size_t n = 0;
@@ -104,7 +104,7 @@ void print_table(std::ostream& os, const std::vector<std::string>& methods, cons
     }
     if (n == 0) continue;
     const double k = 1.0 / double(n);
-    os << std::left << std::setw(20) << method << std::right << std::fixed << std::setprecision(1) << std::setw(10)
+    os << std::left << std::setw(22) << method << std::right << std::fixed << std::setprecision(1) << std::setw(10)
        << mean * k << std::setw(10) << dtw * k << std::setw(10) << max * k << std::setprecision(3) << std::setw(11)
        << dt * k << std::setprecision(2) << std::setw(11) << peak * k << std::setprecision(3) << std::setw(11)
        << sparc * k << std::setw(10) << ldlj * k << std::setprecision(2) << std::setw(11) << rigid * k << '\n';

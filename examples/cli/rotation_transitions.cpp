@@ -9,6 +9,7 @@
 #include <gapless/rotation/bspline_interpolant.hpp>
 #include <gapless/rotation/c2_spline_interpolant.hpp>
 #include <gapless/rotation/euler_lerp_interpolant.hpp>
+#include <gapless/rotation/minimum_jerk_interpolant.hpp>
 #include <gapless/rotation/slerp_interpolant.hpp>
 #include <gapless/rotation/squad_interpolant.hpp>
 #include <gapless/splice/automatic.hpp>
@@ -44,7 +45,7 @@ const std::vector<std::string>& rotation_transition_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out{"slerp", "squad"};
     for (const auto order : rot::every_euler_order) out.push_back(euler_method(order));
-    out.insert(out.end(), {"bspline", "c2", "auto"});
+    out.insert(out.end(), {"bspline", "c2", "minimum-jerk", "auto"});
     return out;
   }();
   return names;
@@ -57,6 +58,7 @@ splice::any_transition<double> rotation_transition_named(const std::string& name
   if (name == "squad") return in_rotation<rot::squad_interpolant<double>>(body, s.context);
   if (name == "bspline") return in_rotation<rot::bspline_interpolant<double>>(body, s.context);
   if (name == "c2") return in_rotation<rot::c2_spline_interpolant<double>>(body, s.context);
+  if (name == "minimum-jerk") return in_rotation<rot::minimum_jerk_interpolant<double>>(body, s.context);
   for (const auto order : rot::every_euler_order)
     if (name == euler_method(order)) return in_rotation<rot::euler_lerp_interpolant<double>>(body, s.context, {.order = order});
   if (name == "auto")

@@ -15,7 +15,8 @@
 namespace gapless::cli {
 
 /// The names `rotation_transition_named` knows: slerp, squad, Euler lerp in each of the 12
-/// orders ("euler-zxy", ...), the cumulative B-spline, the C² rotation spline, and auto.
+/// orders ("euler-zxy", ...), the cumulative B-spline, the C² rotation spline, minimum jerk
+/// per joint, and auto.
 const std::vector<std::string>& rotation_transition_names();
 
 /// The rotation-space transition `name` over `body`: splice::in_rotation_space with that

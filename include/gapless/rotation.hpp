@@ -10,5 +10,6 @@
 #include "gapless/rotation/bspline_interpolant.hpp"
 #include "gapless/rotation/c2_spline_interpolant.hpp"
 #include "gapless/rotation/euler_lerp_interpolant.hpp"
+#include "gapless/rotation/minimum_jerk_interpolant.hpp"
 #include "gapless/rotation/slerp_interpolant.hpp"
 #include "gapless/rotation/squad_interpolant.hpp"

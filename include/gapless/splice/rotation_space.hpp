@@ -26,6 +26,7 @@
 #include "gapless/interp/concepts.hpp"
 #include "gapless/interp/cubic_spline.hpp"
 #include "gapless/rotation/concepts.hpp"
+#include "gapless/rotation/minimum_jerk_interpolant.hpp"
 #include "gapless/rotation/slerp_interpolant.hpp"
 #include "gapless/rotation/squad_interpolant.hpp"
 #include "gapless/skeleton/ik.hpp"
@@ -41,13 +42,19 @@ namespace gapless::splice {
 /// junction, so more rows only cost inverse kinematics; squad also reads one neighbour on each
 /// side (its intermediate quaternions); 2 rows also give the default root interpolant (a
 /// not-a-knot cubic spline, 4 knots) its minimum. The splines (C² rotation spline, cumulative
-/// B-spline) are global: 0, every sign row, as `interpolated` does in marker space.
+/// B-spline) are global: 0, every sign row, as `interpolated` does in marker space. Minimum
+/// jerk's junction piece reads `derivative_knots` rows a side (9 by default): 9, so that the
+/// window is the interpolant's own (more rows measured identical; fewer cut the window short,
+/// and a `derivative_knots` above 9 needs `context_frames` raised with it).
 template <class R>
 inline constexpr index_type default_rotation_context = 0;
 template <std::floating_point Real>
 inline constexpr index_type default_rotation_context<rotation::slerp_interpolant<Real>> = 2;
 template <std::floating_point Real>
 inline constexpr index_type default_rotation_context<rotation::squad_interpolant<Real>> = 2;
+template <std::floating_point Real>
+inline constexpr index_type default_rotation_context<rotation::minimum_jerk_interpolant<Real>> =
+    rotation::minimum_jerk_options{}.derivative_knots;
 
 namespace detail {
 
@@ -96,7 +103,7 @@ struct rotation_junction {
 /// warm-started from a's last pose. The solved poses are knots (t, q) per joint, with a's
 /// rows at t = −k … −1 and b's at t = frames … frames + k − 1, made sign-continuous; the
 /// rotation interpolant `R` (slerp, squad, Euler lerp, cumulative B-spline, C² rotation
-/// spline: any `rotation::rotation_interpolant` of double) interpolates every joint's rotation
+/// spline, minimum jerk: any `rotation::rotation_interpolant` of double) interpolates every joint's rotation
 /// and `F` each coordinate of the root's position, at t = 0 … frames − 1. Hinge and saddle
 /// rotations are projected back on their axes (an SO(3) curve between two rotations of a
 /// saddle may leave its two-parameter set); joint limits are not enforced (a spline can
