@@ -9,6 +9,7 @@
 #include <gapless/rotation.hpp>
 
 #include "golden/rotation_minimum_jerk_golden.hpp"
+#include "rotation_support.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,42 +26,7 @@ namespace golden = gapless_golden::rotation_minimum_jerk;
 
 namespace {
 
-template <class Real>
-constexpr bool is_double = sizeof(Real) >= sizeof(double);
-
-template <class Real>
-Real distance(const quaternion<Real>& a, const quaternion<Real>& b) {
-  return std::min((a.coeffs() - b.coeffs()).norm(), (a.coeffs() + b.coeffs()).norm());
-}
-
-template <class Real>
-quaternion<Real> from_wxyz(const double* q) {
-  return quaternion<Real>(Real(q[0]), Real(q[1]), Real(q[2]), Real(q[3]));
-}
-
-template <class Real>
-vector3<Real> from_xyz(const double* v) {
-  return vector3<Real>(Real(v[0]), Real(v[1]), Real(v[2]));
-}
-
-template <class Real>
-vector3<Real> vec(double x, double y, double z) {
-  return vector3<Real>(Real(x), Real(y), Real(z));
-}
-
-// Uneven knots and rotations turning irregularly (as in tests/rotation_test.cpp).
-template <class Real>
-std::vector<Real> uneven_times() {
-  return {Real(0.0), Real(0.3), Real(0.75), Real(1.0), Real(1.6), Real(1.9), Real(2.5), Real(2.8)};
-}
-template <class Real>
-std::vector<quaternion<Real>> wandering_rotations() {
-  std::vector<quaternion<Real>> q;
-  const double r[][3] = {{0.1, 0.2, -0.1}, {0.5, -0.3, 0.4}, {0.9, 0.1, 0.8},  {1.4, -0.6, 0.2},
-                         {0.8, -1.2, -0.5}, {0.2, -0.9, -1.1}, {-0.4, 0.3, -1.6}, {-1.1, 0.8, -0.9}};
-  for (const auto& v : r) q.push_back(rot::exp(from_xyz<Real>(v)));
-  return q;
-}
+using namespace gapless_test::rotation;
 
 // Points inside every piece (away from the knots).
 template <class Real>
