@@ -177,7 +177,8 @@ inline std::string name_list(const std::vector<std::string>& names, const std::v
 /// sign's, in its order; every later sign must have them all (by name; extra markers are
 /// dropped). The output's rate is the signs' rate, its first frame 1. With `align` off and
 /// whole takes (`whole_take`) the output is exactly the first take's frames, the transition
-/// frames, the second take's frames, and so on.
+/// frames, the second take's frames, and so on — unless `resting_hands_own_timing` moves a
+/// leaving or joining hand's markers into the sign next to its junction (a note says so).
 /// A transition never leaves a hole: a marker valid at a's last sign row and b's first that the
 /// policy leaves NaN in any transition frame is made by minimum jerk (`make_unmade`), and the
 /// junction's note says so (or, with `when_unmade = fail`, that is an error naming the markers).
