@@ -145,35 +145,24 @@ void angular_velocity(benchmark::State& state, std::size_t n, bool sorted) {
   state.SetItemsProcessed(state.iterations());
 }
 
-/// Eigen's slerp on the bracketing pair (the same lookup and fraction as slerp_interpolant).
-void evaluate_eigen_slerp(benchmark::State& state, std::size_t n, bool sorted) {
+/// A slerp of two quaternions on the bracketing pair (the same lookup and fraction as
+/// slerp_interpolant): Eigen's, or our free rotation::slerp.
+template <class Slerp>
+void evaluate_bracket(benchmark::State& state, std::size_t n, bool sorted, Slerp slerp) {
   const auto& k = knots(n);
   const auto& times = times_of(k, sorted);
   std::size_t i = 0;
   for (auto _ : state) {
     const double v = times[i];
     const std::size_t p = bracket(k.t, v);
-    auto q = k.q[p].slerp((v - k.t[p]) / (k.t[p + 1] - k.t[p]), k.q[p + 1]);
+    auto q = slerp(k.q[p], k.q[p + 1], (v - k.t[p]) / (k.t[p + 1] - k.t[p]));
     benchmark::DoNotOptimize(q);
     if (++i == times.size()) i = 0;
   }
   state.SetItemsProcessed(state.iterations());
 }
-
-/// Our free rotation::slerp on the same bracket.
-void evaluate_free_slerp(benchmark::State& state, std::size_t n, bool sorted) {
-  const auto& k = knots(n);
-  const auto& times = times_of(k, sorted);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const double v = times[i];
-    const std::size_t p = bracket(k.t, v);
-    auto q = rot::slerp(k.q[p], k.q[p + 1], (v - k.t[p]) / (k.t[p + 1] - k.t[p]));
-    benchmark::DoNotOptimize(q);
-    if (++i == times.size()) i = 0;
-  }
-  state.SetItemsProcessed(state.iterations());
-}
+const auto eigen_slerp = [](const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double h) { return a.slerp(h, b); };
+const auto free_slerp = [](const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double h) { return rot::slerp(a, b, h); };
 
 /// The kernels alone: 4096 (neighbouring pair, fraction) cases of the 64-knot set.
 struct pair_case {
@@ -247,9 +236,9 @@ const bool rotation_registered = [] {
     for (const bool sorted : {true, false}) {
       const std::string tail = "/" + std::to_string(n) + (sorted ? "/sorted" : "/random");
       benchmark::RegisterBenchmark(("rotation/eval/eigen_slerp" + tail).c_str(),
-                                   [n, sorted](benchmark::State& s) { evaluate_eigen_slerp(s, n, sorted); });
+                                   [n, sorted](benchmark::State& s) { evaluate_bracket(s, n, sorted, eigen_slerp); });
       benchmark::RegisterBenchmark(("rotation/eval/free_slerp" + tail).c_str(),
-                                   [n, sorted](benchmark::State& s) { evaluate_free_slerp(s, n, sorted); });
+                                   [n, sorted](benchmark::State& s) { evaluate_bracket(s, n, sorted, free_slerp); });
     }
   register_interpolant<slerp_r>("slerp");
   register_interpolant<squad_r>("squad");

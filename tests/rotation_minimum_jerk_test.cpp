@@ -28,15 +28,6 @@ namespace {
 
 using namespace gapless_test::rotation;
 
-// Points inside every piece (away from the knots).
-template <class Real>
-std::vector<Real> probes(std::span<const Real> t) {
-  std::vector<Real> p;
-  for (std::size_t i = 0; i + 1 < t.size(); ++i)
-    for (Real u : {Real(0.1), Real(0.37), Real(0.5), Real(0.81)}) p.push_back(t[i] + u * (t[i + 1] - t[i]));
-  return p;
-}
-
 // World angular velocity by central differences of the value with one Richardson step,
 // log(q(t+h)·q(t−h)⁻¹)/2h; the acceleration by the same differences of that velocity. Every
 // value read lies within 2h of t.

@@ -6,6 +6,8 @@
 #include <gapless/rotation/quaternion.hpp>
 
 #include <algorithm>
+#include <cstddef>
+#include <span>
 #include <vector>
 
 namespace gapless_test::rotation {
@@ -49,6 +51,15 @@ std::vector<quaternion<Real>> wandering_rotations() {
                          {0.8, -1.2, -0.5}, {0.2, -0.9, -1.1}, {-0.4, 0.3, -1.6}, {-1.1, 0.8, -0.9}};
   for (const auto& v : r) q.push_back(gapless::rotation::exp(from_xyz<Real>(v)));
   return q;
+}
+
+/// Points inside every piece (away from the knots `t`).
+template <class Real>
+std::vector<Real> probes(std::span<const Real> t) {
+  std::vector<Real> p;
+  for (std::size_t i = 0; i + 1 < t.size(); ++i)
+    for (Real u : {Real(0.1), Real(0.37), Real(0.5), Real(0.81)}) p.push_back(t[i] + u * (t[i + 1] - t[i]));
+  return p;
 }
 
 } // namespace gapless_test::rotation

@@ -40,14 +40,6 @@ std::vector<quaternion<Real>> constant_rate(const std::vector<Real>& t, const qu
   return q;
 }
 
-template <class Real>
-std::vector<Real> probes(const std::vector<Real>& t) {
-  std::vector<Real> p;
-  for (std::size_t i = 0; i + 1 < t.size(); ++i)
-    for (Real u : {Real(0.1), Real(0.37), Real(0.5), Real(0.81)}) p.push_back(t[i] + u * (t[i + 1] - t[i]));
-  return p;
-}
-
 // World angular velocity by a central difference of the curve.
 template <class Real, class F>
 vector3<Real> velocity_difference(const F& f, Real t, Real h) {
@@ -203,7 +195,7 @@ void check_policy(bool interpolates, bool exact_on_constant_rate) {
   const std::vector<quaternion<Real>> q = wandering_rotations<Real>();
   const F f(t, q, {});
   // Unit norm everywhere, through the knots.
-  for (Real v : probes(t)) CHECK(std::abs(f(v).norm() - 1) < tol * 10);
+  for (Real v : probes<Real>(t)) CHECK(std::abs(f(v).norm() - 1) < tol * 10);
   if (interpolates)
     for (std::size_t i = 0; i < t.size(); ++i) CHECK(distance(f(t[i]), q[i]) < tol * 10);
   // Invariant to flipping the sign of any input.
@@ -211,7 +203,7 @@ void check_policy(bool interpolates, bool exact_on_constant_rate) {
   for (std::size_t i = 1; i < flipped.size(); i += 2) flipped[i].coeffs() = -flipped[i].coeffs();
   flipped[0].coeffs() *= Real(3); // and to the norm
   const F g(t, flipped, {});
-  for (Real v : probes(t)) {
+  for (Real v : probes<Real>(t)) {
     CHECK(distance(f(v), g(v)) < tol);
     CHECK((f.angular_velocity(v) - g.angular_velocity(v)).norm() < tol * 100);
   }
@@ -219,7 +211,7 @@ void check_policy(bool interpolates, bool exact_on_constant_rate) {
   // central difference of the velocity (inside pieces).
   const Real h = is_double<Real> ? Real(1e-5) : Real(2e-3);
   const Real fd_tol = is_double<Real> ? Real(1e-6) : Real(2e-2);
-  for (Real v : probes(t)) {
+  for (Real v : probes<Real>(t)) {
     CAPTURE(v);
     const vector3<Real> w = f.angular_velocity(v);
     CHECK((w - velocity_difference(f, v, h)).norm() < fd_tol * std::max(Real(1), w.norm()));
@@ -241,7 +233,7 @@ void check_policy(bool interpolates, bool exact_on_constant_rate) {
     if (!exact) continue;
     CAPTURE(even);
     const vector3<Real> world = q0 * rate;
-    for (Real v : probes(times)) {
+    for (Real v : probes<Real>(times)) {
       CHECK(distance(c(v), quaternion<Real>(q0 * rot::exp(vector3<Real>(v * rate)))) < tol);
       CHECK((c.angular_velocity(v) - world).norm() < (std::is_same_v<F, squad_interpolant<Real>> ? Real(1e3) : Real(10)) * tol);
       CHECK(c.angular_acceleration(v).norm() < (std::is_same_v<F, squad_interpolant<Real>> ? Real(1e5) : Real(100)) * tol);

@@ -26,6 +26,9 @@ tests build from identical inputs; the references are computed in double. Quater
 printed as (w, x, y, z), Eigen's constructor order (SciPy's as_quat is (x, y, z, w)).
 """
 
+import os
+import sys
+
 import numpy as np
 import scipy
 from numpy.polynomial import Polynomial
@@ -33,24 +36,8 @@ from scipy.spatial.transform import Rotation
 from scipy.spatial.transform._rotation_spline import (_angular_acceleration_nonlinear_term,
                                                       _rotvec_dot_to_angular_rate_matrix)
 
-
-def f32(a):
-    return np.asarray(np.asarray(a, dtype=np.float64).astype(np.float32), dtype=np.float64)
-
-
-def fmt(values):
-    return ", ".join(f"{v:.17g}" for v in np.ravel(values))
-
-
-def wxyz(rotations):
-    q = rotations.as_quat().reshape(-1, 4)
-    return np.column_stack([q[:, 3], q[:, 0], q[:, 1], q[:, 2]])
-
-
-def f32_unit_quats(q):
-    q = np.asarray(q, dtype=np.float64)
-    q = q / np.linalg.norm(q, axis=1)[:, None]
-    return f32(q)  # not exactly unit; both sides normalise the same float inputs
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from generate_rotation import f32, f32_unit_quats, fmt, wxyz  # the shared conversions and printing
 
 
 class MinimumJerk:
