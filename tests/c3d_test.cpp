@@ -218,6 +218,87 @@ TEST_CASE("c3d: a synthetic recording survives write -> read, in mm and in metre
   }
 }
 
+TEST_CASE("c3d: EVENT group events survive write -> read, and the file holds them as Nexus writes them") {
+  auto rec = synthetic_recording(300, 1, gapless::length_unit::millimetre);
+  CHECK(c3d::events_of(rec).empty());
+  const std::vector<c3d::trial_event> events = {
+      {"General", "cat", "sign 1 of 2", "", 0.0},
+      {"Left", "Foot Strike", "", "Subject", 1.5},
+      {"General", "Transition start", "a longer description, past four characters", "", 75.25}, // past a minute
+  };
+  c3d::set_events(rec, events);
+  const auto back = c3d::read(c3d::write(rec), "events");
+  const auto read_back = c3d::events_of(back);
+  REQUIRE(read_back.size() == 3);
+  for (std::size_t e = 0; e < 3; ++e) {
+    CAPTURE(e);
+    CHECK(read_back[e].context == events[e].context);
+    CHECK(read_back[e].label == events[e].label);
+    CHECK(read_back[e].description == events[e].description);
+    CHECK(read_back[e].subject == events[e].subject);
+    CHECK(read_back[e].seconds == doctest::Approx(events[e].seconds).epsilon(1e-7));
+  }
+  // TIMES is (2, USED): whole minutes, then the seconds within the minute.
+  const auto* times = back.find_parameter("EVENT", "TIMES");
+  REQUIRE(times != nullptr);
+  CHECK(times->dimensions == std::vector<int>{2, 3});
+  CHECK(times->as_floats() == std::vector<float>{0, 0, 0, 1.5f, 1, 15.25f});
+  CHECK(back.find_parameter("EVENT", "USED")->as_unsigned() == std::vector<std::uint32_t>{3});
+  CHECK(back.events == rec.events); // the header's table is another thing, left alone
+  // Frame 1 is 0 s.
+  CHECK(c3d::frame_of_event(0.0, 120) == 1);
+  CHECK(c3d::frame_of_event(1.5, 120) == 181);
+  CHECK(c3d::seconds_of_frame(181, 120) == doctest::Approx(1.5));
+  // Setting fewer events shortens every list; none leaves USED = 0.
+  c3d::set_events(rec, {events[1]});
+  CHECK(c3d::events_of(c3d::read(c3d::write(rec), "one")) == std::vector<c3d::trial_event>{events[1]});
+  c3d::set_events(rec, {});
+  CHECK(c3d::events_of(c3d::read(c3d::write(rec), "none")).empty());
+  CHECK_THROWS_WITH_AS(c3d::set_events(rec, {{"General", "x", "", "", -1.0}}),
+                       doctest::Contains("expected a finite time ≥ 0 (frame 1 is 0 s)"), gapless::invalid_argument);
+  // A file that says more events than it lists is an error naming the parameter.
+  c3d::set_events(rec, events);
+  c3d::set_parameter(rec, c3d::parameter::from_integers("EVENT", "USED", {5}, {}));
+  CHECK_THROWS_WITH_AS(c3d::events_of(rec), doctest::Contains("EVENT:TIMES holds 6 values but EVENT:USED is 5"),
+                       gapless::invalid_argument);
+}
+
+TEST_CASE("c3d: cut keeps the frames asked for, their analog samples and the events among them") {
+  auto rec = synthetic_recording(300, 11, gapless::length_unit::millimetre); // frames 11..310 at 120 Hz
+  const double rate = 120;
+  c3d::set_events(rec, {{"General", "early", "", "", c3d::seconds_of_frame(20, rate)},
+                        {"General", "inside", "", "", c3d::seconds_of_frame(150, rate)},
+                        {"General", "late", "", "", c3d::seconds_of_frame(300, rate)}});
+  rec.events = {{"A", float(100.0 / rate), true}, {"B", float(250.0 / rate), true}}; // frames 111 and 261
+  c3d::cut_report report;
+  const auto out = c3d::cut(rec, 100, 200, &report); // rows 100..199: frames 111..210
+  CHECK(report.first_frame == 111);
+  CHECK(report.last_frame == 210);
+  CHECK(report.frames_before == 300);
+  CHECK(report.events_kept == 1);
+  CHECK(report.events_dropped == 2);
+  CHECK(report.header_events_kept == 1);
+  CHECK(report.header_events_dropped == 1);
+  CHECK(out.points.first_frame() == 111);
+  CHECK(out.points.frames() == 100);
+  CHECK(bitwise_equal(out.points.data(), rec.points.sub_clip(100, 200).data()));
+  CHECK(bitwise_equal(out.residuals, Eigen::MatrixXf(rec.residuals.middleRows(100, 100))));
+  CHECK(out.camera_masks == rec.camera_masks.middleRows(100, 100));
+  CHECK(bitwise_equal(out.analog, Eigen::MatrixXf(rec.analog.middleRows(400, 400))));
+  // The EVENT group's time stays (frame 1 is 0 s); the header's moves with the first frame.
+  const auto back = c3d::read(c3d::write(out), "cut");
+  const auto kept = c3d::events_of(back);
+  REQUIRE(kept.size() == 1);
+  CHECK(kept[0].label == "inside");
+  CHECK(c3d::frame_of_event(kept[0].seconds, rate) == 150);
+  REQUIRE(back.events.size() == 1);
+  CHECK(back.events[0].label == "A");
+  CHECK(back.points.first_frame() + std::lround(double(back.events[0].time_seconds) * rate) == 111);
+  CHECK(back.points.first_frame() == 111);
+  CHECK_THROWS_AS(c3d::cut(rec, 10, 10), gapless::invalid_argument);
+  CHECK_THROWS_AS(c3d::cut(rec, 0, 301), gapless::invalid_argument);
+}
+
 TEST_CASE("c3d: more than 65535 frames go through TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD") {
   const Index frames = 70000;
   auto rec = synthetic_recording(frames, 3, gapless::length_unit::millimetre);

@@ -1363,6 +1363,17 @@ void write(const recording& rec, const std::filesystem::path& path) {
   put(padding.data(), padding.size());
 }
 
+void set_parameter(recording& rec, parameter value) {
+  parameter_set set{std::move(rec.groups), std::move(rec.parameters)};
+  set.set(std::move(value));
+  rec.groups = std::move(set.groups);
+  rec.parameters = std::move(set.parameters);
+}
+
+void erase_parameter(recording& rec, std::string_view group_name, std::string_view name) {
+  std::erase_if(rec.parameters, [&](const parameter& p) { return p.group == group_name && p.name == name; });
+}
+
 std::string unit_of(const recording& rec, point_role role) {
   if (is_position(role)) return "mm";
   const auto name = c3d_unit_parameter(role);

@@ -196,6 +196,58 @@ void write(const recording& rec, const std::filesystem::path& path);
 /// POWER_UNITS or SCALAR_UNITS ("" when the file does not say).
 std::string unit_of(const recording& rec, point_role role);
 
+/// Sets GROUP:NAME of `rec` to `value` (its group and name): in place when the recording has
+/// it (keeping its description, lock and position), else appended, with the group created
+/// when the file has none of that name.
+void set_parameter(recording& rec, parameter value);
+/// Removes every parameter GROUP:NAME of `rec` (nothing when there is none).
+void erase_parameter(recording& rec, std::string_view group_name, std::string_view name);
+
+/// An event of the EVENT group, as Vicon Nexus and Mokka write them (EVENT:USED, CONTEXTS,
+/// LABELS, DESCRIPTIONS, SUBJECTS, TIMES, ICON_IDS, GENERIC_FLAGS), which has no limit of 18
+/// and no limit of 4 characters as the header's table has.
+struct trial_event {
+  std::string context;     ///< "Left", "Right", "General", ... (EVENT:CONTEXTS)
+  std::string label;       ///< "Foot Strike", a sign's name, ... (EVENT:LABELS)
+  std::string description; ///< EVENT:DESCRIPTIONS ("" when absent)
+  std::string subject;     ///< EVENT:SUBJECTS ("" when absent)
+  /// EVENT:TIMES, minutes · 60 + seconds, from the start of the trial where frame 1 is 0 s
+  /// (c3d.org, "EVENT:TIMES"): frame number `frame_of_event` in the file's numbering.
+  double seconds = 0;
+
+  friend bool operator==(const trial_event&, const trial_event&) = default;
+};
+
+/// The EVENT group's events of `rec` in file order (none when the file has no EVENT:USED).
+/// Throws `gapless::invalid_argument`, naming the parameter, when TIMES,
+/// LABELS or CONTEXTS hold fewer entries than EVENT:USED says.
+std::vector<trial_event> events_of(const recording& rec);
+/// Replaces the EVENT group's events of `rec` by `events` (EVENT:USED and every list above,
+/// TIMES as [whole minutes, seconds]); the header's table (`recording::events`) is left alone.
+/// Throws `gapless::invalid_argument` for more than 65 535 events, a time that is not finite
+/// or before frame 1, or a text longer than 255 characters.
+void set_events(recording& rec, const std::vector<trial_event>& events);
+/// The frame number (the file's numbering, frame 1 at 0 s) of an event at `seconds`, to the
+/// nearest frame at `rate_hz`; and the time of frame number `frame`.
+long frame_of_event(double seconds, double rate_hz);
+double seconds_of_frame(long frame, double rate_hz);
+
+/// What `cut` kept and dropped, for the command that cut to say.
+struct cut_report {
+  long first_frame = 0, last_frame = 0; ///< the frames kept (the file's numbering)
+  long frames_before = 0;               ///< the recording's frames before the cut
+  std::size_t events_kept = 0, events_dropped = 0;               ///< EVENT group
+  std::size_t header_events_kept = 0, header_events_dropped = 0; ///< the header's table
+};
+
+/// `rec` cut to its rows [begin, end): points, residuals, camera masks and analog samples of
+/// those frames, the frame numbers kept (the first frame becomes the number of row `begin`), the
+/// EVENT group's events inside the kept frames (their times stay: frame 1 is still 0 s), the
+/// header's events inside them moved by the frames cut before (their times count from the
+/// first frame stored, c3d.org "Event times"). Every other parameter is kept as it was.
+/// Throws `gapless::invalid_argument` unless 0 ≤ begin < end ≤ frames.
+recording cut(const recording& rec, Eigen::Index begin, Eigen::Index end, cut_report* report = nullptr);
+
 /// The analog samples in physical units: (stored − ANALOG:OFFSET[c]) · ANALOG:SCALE[c] ·
 /// ANALOG:GEN_SCALE (missing parameters count as offset 0, scale 1).
 Eigen::MatrixXd analog_in_units(const recording& rec);

@@ -30,8 +30,9 @@ bool writable(const fs::path& p) { return ::access(p.c_str(), W_OK | X_OK) == 0;
 
 void check_files(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
   std::error_code ec;
-  for (const auto& in : inputs) {
-    if (in.empty()) continue;
+  for (const auto& argument : inputs) {
+    if (argument.empty()) continue;
+    const std::string in = file_of(argument); // FILE@FIRST:LAST reads FILE
     const auto status = fs::status(in, ec);
     if (!fs::exists(status)) throw usage_error("cannot read \"" + in + "\": no such file");
     if (fs::is_directory(status)) throw usage_error("cannot read \"" + in + "\": it is a folder, not a file");

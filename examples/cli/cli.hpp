@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "c3d/c3d.hpp"
@@ -20,8 +22,33 @@ struct usage_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reads a C3D file; errors name the file.
-c3d::recording load(const std::filesystem::path& path);
+/// A take as a command line names it: FILE, or FILE@FIRST:LAST, the frames FIRST to LAST of
+/// the file (its own frame numbers, both included; FILE@FIRST: to the end, FILE@:LAST from the
+/// start). An argument that names an existing file is that file, '@' and all.
+struct take_path {
+  std::string file;
+  std::optional<long> first, last; ///< the range's ends as given (none: the file's own)
+  bool ranged() const noexcept { return first || last; }
+};
+
+/// Splits a command-line take into its file and range; a usage_error for a range that is not
+/// [FIRST]:[LAST] of whole numbers ≥ 0, or FIRST after LAST.
+take_path parse_take_path(const std::string& argument);
+
+/// The file of a command-line take (FILE@FIRST:LAST gives FILE).
+std::string file_of(const std::string& argument);
+
+/// Rows [begin, end) of `c` that the range of `take` names; a usage_error, naming the frames
+/// `c` has, when they are not inside it.
+std::pair<index_type, index_type> rows_of(const take_path& take, const clip<double>& c);
+
+/// Reads the whole C3D file of a command-line take (its range, if any, not applied).
+c3d::recording load_whole(const std::string& argument);
+
+/// Reads a C3D file, cut to the range of FILE@FIRST:LAST (`c3d::cut`: analog and events go
+/// with their frames; one line on stderr says what was kept); errors name the file, and a
+/// range outside its frames says which frames it has.
+c3d::recording load(const std::string& argument);
 /// Throws usage_error when `out` is the file `in` (checked before any work is done, and again
 /// by `save`).
 void refuse_to_overwrite(const std::filesystem::path& in, const std::filesystem::path& out);

@@ -31,7 +31,7 @@ struct boundary_settings {
 
 struct info_args {
   std::string file;
-  bool json = false;
+  bool json = false, gaps = false; ///< --gaps: every gap with its frames
 };
 void run_info(const info_args& o);
 
@@ -40,12 +40,21 @@ struct convert_args {
 };
 void run_convert(const convert_args& o);
 
+struct trim_args {
+  std::string in, out;
+  bool sign = false;        ///< --sign: keep the sign segment finds (with --context frames each side)
+  index_type context = 0;
+  boundary_settings bounds; ///< --range and the boundary options of --sign
+};
+void run_trim(const trim_args& o);
+
 struct fill_args {
   std::string in, out, method = "spline", edges = "leave", donors, markers;
   std::string template_name; ///< --template: calibrated to the take, the kinematic fill's skeleton
   index_type max_gap = 200; // as gapless clean; see docs/howto/fill.md for Nexus's and QTM's
   index_type min_valid = 2;
   bool list = false, keep_implausible = false;
+  bool dry_run = false; ///< --dry-run: say what would be filled, write nothing (OUT may be left out)
 };
 void run_fill(const fill_args& o);
 
@@ -93,6 +102,7 @@ struct compare_args {
   std::string spliced, natural, speed_markers;
   index_type band = 0;
   bool json = false, per_marker = false;
+  bool whole_natural = false; ///< compare the whole natural take, not only its signing
 };
 void run_compare(const compare_args& o);
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// gapless compare SPLICED.c3d NATURAL.c3d [--speed-markers A,B] [--dtw-band N] [--per-marker] [--json]
+// gapless compare SPLICED.c3d NATURAL.c3d[@FIRST:LAST] [--whole-natural] [--speed-markers A,B] [--dtw-band N]
+//                 [--per-marker] [--json]
 // — a spliced sentence against the same sentence signed naturally: error, timing,
 // smoothness, rigidity.
 #include <iomanip>
@@ -59,7 +60,30 @@ nlohmann::json to_json(const metrics::compare_report& r) {
 void run_compare(const compare_args& o) {
   check_files({o.spliced, o.natural}, {});
   const auto spliced = load(o.spliced).points;
-  const auto natural = load(o.natural).points;
+  const auto natural_take = load(o.natural).points;
+  // The spliced sentence runs from its first sign's start to its last sign's end; the natural
+  // take, recorded from rest to rest, is cut alike: its signing, as gapless segment finds it,
+  // unless a range (NATURAL@FIRST:LAST) or --whole-natural says otherwise.
+  std::string natural_part;
+  clip<double> natural;
+  if (o.whole_natural || parse_take_path(o.natural).ranged()) {
+    natural = natural_take;
+    natural_part = o.whole_natural ? "the whole take (--whole-natural)" : "the range given";
+  } else {
+    const auto choice = guess_hands(natural_take);
+    if (!choice.refused.empty()) {
+      natural = natural_take;
+      natural_part = "the whole take: no hands to find its signing by (" + choice.refused + "; NATURAL@FIRST:LAST to choose)";
+    } else {
+      const auto b = find_sign_boundaries(natural_take);
+      natural = natural_take.sub_clip(b.begin, b.end);
+      natural_part = "its signing, as gapless segment finds it (rule " + b.rule + "; NATURAL@FIRST:LAST or --whole-natural to choose)";
+    }
+  }
+  const std::string compared = o.spliced + " frames " + std::to_string(spliced.first_frame()) + " to " +
+                               std::to_string(spliced.frame_number(spliced.frames() - 1)) + " with " + o.natural + " frames " +
+                               std::to_string(natural.first_frame()) + " to " +
+                               std::to_string(natural.frame_number(natural.frames() - 1)) + ": " + natural_part;
   // The time warping keeps a step for every pair of frames (a byte each, with or without a
   // band) and its time grows with pairs × markers: bounded before the work.
   constexpr double max_pairs = 1e8;
@@ -92,6 +116,9 @@ void run_compare(const compare_args& o) {
     j["speed_markers_rule"] = speed_rule;
     j["spliced"] = o.spliced;
     j["natural"] = o.natural;
+    j["natural_first_frame"] = natural.first_frame();
+    j["natural_last_frame"] = natural.frame_number(natural.frames() - 1);
+    j["compared"] = compared;
     std::cout << json_text(j, 2) << '\n';
     return;
   }
@@ -100,7 +127,7 @@ void run_compare(const compare_args& o) {
               << natural_value << "  " << unit << '\n';
   };
   std::cout << std::fixed << std::setprecision(2);
-  std::cout << "spliced " << o.spliced << " vs natural " << o.natural << '\n'
+  std::cout << "compared " << compared << '\n'
             << "error after time normalisation: mean " << r.mean_mm << " mm, max " << r.max_mm << " mm\n"
             << "error along the DTW path:       mean " << r.dtw_mean_mm << " mm\n\n"
             << std::left << std::setw(22) << "" << std::right << std::setw(12) << "spliced" << std::setw(12)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // gapless fill --method M [--donors A,B,C] [--markers A,B] [--max-gap FRAMES] [--template NAME|FILE]
-//              [--edges leave|hold|extrapolate] [--min-valid N] [--list] IN.c3d OUT.c3d
+//              [--edges leave|hold|extrapolate] [--min-valid N] [--list] [--dry-run] IN.c3d[@FIRST:LAST] [OUT.c3d]
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -16,6 +16,7 @@
 namespace gapless::cli {
 
 void run_fill(const fill_args& o) {
+  if (o.out.empty() && !o.dry_run) throw usage_error("OUT is required (the file to write), unless --dry-run");
   check_files({o.in}, {o.out});
   check_donor_count(o.method, split_names(o.donors));
   auto rec = load(o.in);
@@ -45,6 +46,10 @@ void run_fill(const fill_args& o) {
   changed.mark(rec);
   const auto after = report_gaps(rec.points);
   std::cout << "after:  " << after.total_gaps() << " gaps, " << after.total_missing() << " missing marker-frames\n";
+  if (o.dry_run) {
+    std::cout << "dry run: nothing written" << (o.out.empty() ? "" : " (not " + o.out + ")") << '\n';
+    return;
+  }
   save(rec, o.in, o.out);
   std::cout << "wrote " << o.out << '\n';
 }

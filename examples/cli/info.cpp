@@ -1,8 +1,14 @@
 // SPDX-License-Identifier: MIT
-// gapless info FILE.c3d [--json] — markers, frames, rate, units and the gap report.
+// gapless info FILE.c3d[@FIRST:LAST] [--json] [--gaps] — markers, frames, rate, units, events and
+// the gap report (with --gaps every gap, with its frames).
 #include <iomanip>
 #include <iostream>
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,7 +20,53 @@ namespace gapless::cli {
 
 namespace {
 
-nlohmann::json to_json(const std::string& file, const c3d::recording& rec, const gap_report& report) {
+/// Every event of the file, the EVENT group's (frame 1 at 0 s) and the header's table's (its
+/// times from the first frame stored), each with its frame number, in the order of their frames.
+struct shown_event {
+  long frame = 0;
+  double seconds = 0;
+  std::string context, label, description, source;
+};
+
+std::vector<shown_event> events_to_show(const c3d::recording& rec) {
+  std::vector<shown_event> out;
+  const double rate = rec.points.rate();
+  for (const auto& e : c3d::events_of(rec))
+    out.push_back({c3d::frame_of_event(e.seconds, rate), e.seconds, e.context, e.label, e.description, "EVENT"});
+  for (const auto& e : rec.events)
+    out.push_back({rec.points.first_frame() + std::lround(double(e.time_seconds) * rate), double(e.time_seconds), "", e.label,
+                   "", "header"});
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  return out;
+}
+
+/// Every gap of every point: its kind and frames (the file's numbering).
+nlohmann::json gaps_json(const clip<double>& c) {
+  nlohmann::json out = nlohmann::json::array();
+  for (index_type m = 0; m < c.markers(); ++m)
+    for (const auto& g : find_gaps(c, m))
+      out.push_back({{"marker", c.marker_name(m)},
+                     {"kind", to_string(g.kind)},
+                     {"first_frame", c.frame_number(g.begin)},
+                     {"last_frame", c.frame_number(g.end - 1)},
+                     {"frames", g.size()}});
+  return out;
+}
+
+/// The longest interior gap of the take: its marker and frames, or none.
+struct longest {
+  std::string marker;
+  gap where;
+};
+std::optional<longest> longest_interior_gap(const clip<double>& c) {
+  std::optional<longest> best;
+  for (index_type m = 0; m < c.markers(); ++m)
+    for (const auto& g : find_gaps(c, m))
+      if (g.kind == gap_kind::interior && (!best || g.size() > best->where.size())) best = longest{c.marker_name(m), g};
+  return best;
+}
+
+nlohmann::json to_json(const std::string& file, const c3d::recording& rec, const gap_report& report, bool every_gap) {
   const auto& c = rec.points;
   nlohmann::json markers = nlohmann::json::array();
   index_type positions = 0;
@@ -53,7 +105,21 @@ nlohmann::json to_json(const std::string& file, const c3d::recording& rec, const
                        {"longest_gap", m.longest_gap},
                        {"valid_frames", m.valid_frames}});
   }
-  return {{"file", file},
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : events_to_show(rec))
+    events.push_back({{"frame", e.frame},
+                      {"time_s", e.seconds},
+                      {"context", e.context},
+                      {"label", e.label},
+                      {"description", e.description},
+                      {"source", e.source}});
+  nlohmann::json longest_gap = nullptr;
+  if (const auto g = longest_interior_gap(c))
+    longest_gap = {{"marker", g->marker},
+                   {"first_frame", c.frame_number(g->where.begin)},
+                   {"last_frame", c.frame_number(g->where.end - 1)},
+                   {"frames", g->where.size()}};
+  nlohmann::json out = {{"file", file},
           {"points", c.markers()},
           {"markers", positions},
           {"model_outputs", outputs},
@@ -68,7 +134,11 @@ nlohmann::json to_json(const std::string& file, const c3d::recording& rec, const
           {"missing_fraction", report.missing_fraction()},
           {"total_gaps", report.total_gaps()},
           {"total_missing_frames", report.total_missing()},
+          {"longest_interior_gap", longest_gap},
+          {"events", events},
           {"gap_report", markers}};
+  if (every_gap) out["gaps"] = gaps_json(c);
+  return out;
 }
 
 } // namespace
@@ -78,7 +148,7 @@ void run_info(const info_args& o) {
   const auto& c = rec.points;
   const auto report = report_gaps(c);
   if (o.json) {
-    std::cout << json_text(to_json(o.file, rec, report), 2) << '\n';
+    std::cout << json_text(to_json(o.file, rec, report, o.gaps), 2) << '\n';
     return;
   }
   const auto outputs = model_outputs(c);
@@ -105,8 +175,28 @@ void run_info(const info_args& o) {
             << "units:    mm (file: " << to_string(rec.units) << ")\n"
             << "analog:   " << rec.analog.cols() << " channels";
   if (rec.analog.cols() > 0) std::cout << " at " << rec.analog_rate() << " Hz";
-  std::cout << "\n\n";
+  std::cout << '\n';
+  const auto events = events_to_show(rec);
+  std::cout << "events:   " << events.size() << '\n';
+  for (const auto& e : events)
+    std::cout << "  frame " << e.frame << " (" << std::setprecision(3) << e.seconds << " s)  "
+              << (e.context.empty() ? std::string() : e.context + "  ") << e.label
+              << (e.description.empty() ? std::string() : "  — " + e.description) << (e.source == "header" ? "  [header]" : "")
+              << '\n';
+  std::cout << '\n';
   print_gap_table(std::cout, report);
+  if (const auto g = longest_interior_gap(c))
+    std::cout << "\nlongest interior gap: " << g->marker << ", frames " << c.frame_number(g->where.begin) << " to "
+              << c.frame_number(g->where.end - 1) << " (" << g->where.size() << " frames)\n";
+  if (!o.gaps) return;
+  std::cout << "\nevery gap (frames of the file, both included):\n"
+            << std::left << std::setw(24) << "marker" << std::setw(10) << "kind" << std::right << std::setw(9) << "first"
+            << std::setw(9) << "last" << std::setw(9) << "frames" << '\n';
+  for (index_type m = 0; m < c.markers(); ++m)
+    for (const auto& g : find_gaps(c, m))
+      std::cout << std::left << std::setw(24) << c.marker_name(m) << std::setw(10) << to_string(g.kind) << std::right
+                << std::setw(9) << c.frame_number(g.begin) << std::setw(9) << c.frame_number(g.end - 1) << std::setw(9)
+                << g.size() << '\n';
 }
 
 } // namespace gapless::cli

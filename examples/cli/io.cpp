@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Loading and saving C3D files for every subcommand.
+#include <charconv>
 #include <filesystem>
+#include <optional>
+#include <string_view>
 #include <iostream>
 #include <system_error>
 #include <utility>
@@ -10,17 +13,81 @@
 
 namespace gapless::cli {
 
-c3d::recording load(const std::filesystem::path& path) {
-  check_files({path.string()}, {});
-  auto rec = c3d::read(path);
-  note_renamed_labels(rec, path.string(), std::cerr);
+namespace {
+
+/// A whole number ≥ 0 of a range's end ("" gives none).
+std::optional<long> range_end(std::string_view text, const std::string& argument) {
+  if (text.empty()) return std::nullopt;
+  long v = 0;
+  const auto [ptr, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (error != std::errc() || ptr != text.data() + text.size() || v < 0)
+    throw usage_error("\"" + argument + "\": the range after '@' must be FIRST:LAST, whole frame numbers ≥ 0 (either may be "
+                      "left out), got \"" + std::string(text) + "\"");
+  return v;
+}
+
+} // namespace
+
+take_path parse_take_path(const std::string& argument) {
+  std::error_code ec;
+  const auto at = argument.rfind('@');
+  if (at == std::string::npos || std::filesystem::exists(argument, ec)) return {argument, {}, {}};
+  const std::string_view range = std::string_view(argument).substr(at + 1);
+  const auto colon = range.find(':');
+  if (colon == std::string_view::npos) {
+    // "take@home.c3d" that does not exist is a missing file, not a range.
+    if (range.empty() || range.find_first_not_of("0123456789") != std::string_view::npos) return {argument, {}, {}};
+    throw usage_error("\"" + argument + "\": the range after '@' must be FIRST:LAST (the file's frame numbers), got \"" +
+                      std::string(range) + "\"");
+  }
+  take_path out{argument.substr(0, at), range_end(range.substr(0, colon), argument), range_end(range.substr(colon + 1), argument)};
+  if (out.first && out.last && *out.first > *out.last)
+    throw usage_error("\"" + argument + "\": the range's first frame " + std::to_string(*out.first) + " is after its last " +
+                      std::to_string(*out.last));
+  return out;
+}
+
+std::string file_of(const std::string& argument) { return argument.empty() ? argument : parse_take_path(argument).file; }
+
+std::pair<index_type, index_type> rows_of(const take_path& take, const clip<double>& c) {
+  const long first = c.first_frame(), last = c.frame_number(c.frames() - 1);
+  const long from = take.first.value_or(first), to = take.last.value_or(last);
+  if (c.frames() == 0 || from < first || to > last || from > to)
+    throw usage_error("\"" + take.file + "@" + (take.first ? std::to_string(*take.first) : "") + ":" +
+                      (take.last ? std::to_string(*take.last) : "") + "\": frames " + std::to_string(from) + ":" +
+                      std::to_string(to) + " are not inside " + take.file + "'s frames " + std::to_string(first) + ":" +
+                      std::to_string(last));
+  return {index_type(from - first), index_type(to - first + 1)};
+}
+
+c3d::recording load_whole(const std::string& argument) {
+  const std::string file = file_of(argument);
+  check_files({file}, {});
+  auto rec = c3d::read(file);
+  note_renamed_labels(rec, file, std::cerr);
   return rec;
+}
+
+c3d::recording load(const std::string& argument) {
+  const take_path take = parse_take_path(argument);
+  auto rec = load_whole(argument);
+  if (!take.ranged()) return rec;
+  const auto [begin, end] = rows_of(take, rec.points);
+  c3d::cut_report report;
+  auto out = c3d::cut(rec, begin, end, &report);
+  std::cerr << argument << ": frames " << report.first_frame << " to " << report.last_frame << " (" << (end - begin) << " of "
+            << report.frames_before << ")";
+  const std::size_t dropped = report.events_dropped + report.header_events_dropped;
+  if (dropped) std::cerr << "; " << dropped << (dropped == 1 ? " event" : " events") << " outside the range left out";
+  std::cerr << '\n';
+  return out;
 }
 
 void refuse_to_overwrite(const std::filesystem::path& in, const std::filesystem::path& out) {
   std::error_code ec;
-  if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(in, out, ec))
-    throw usage_error("refusing to overwrite the input file \"" + in.string() + "\"; give another output path");
+  const std::filesystem::path file = file_of(in.string());
+  if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(file, out, ec))
+    throw usage_error("refusing to overwrite the input file \"" + file.string() + "\"; give another output path");
 }
 
 c3d::recording recording_of(clip<double> points) {

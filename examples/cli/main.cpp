@@ -89,8 +89,10 @@ CLI::Validator finite_number(const std::string& unit, double min, double max, bo
 void add_info(CLI::App& app) {
   auto o = std::make_shared<info_args>();
   auto* sub = app.add_subcommand("info", "Markers, frames, rate, units and the gap report of a C3D file");
-  sub->add_option("FILE", o->file, "C3D file to describe")->required();
+  sub->add_option("FILE", o->file, "C3D file to describe (FILE@FIRST:LAST: only those frames)")->required();
   sub->add_flag("--json", o->json, "Print JSON instead of a table");
+  sub->add_flag("--gaps", o->gaps, "Also list every gap with its first and last frame");
+  sub->footer("Example: gapless info take.c3d@100:400 --gaps");
   sub->callback([o] { run_info(*o); });
 }
 
@@ -100,6 +102,25 @@ void add_convert(CLI::App& app) {
   sub->add_option("IN", o->in, "C3D file to read")->required();
   sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
   sub->callback([o] { run_convert(*o); });
+}
+
+void add_boundary_options(CLI::App& sub, boundary_settings& s);
+
+void add_trim(CLI::App& app) {
+  auto o = std::make_shared<trim_args>();
+  auto* sub = app.add_subcommand("trim", "Cut a take to a range of its frames, or to its sign; analog data and events go with "
+                                         "their frames");
+  sub->add_option("IN", o->in, "C3D file to read (IN@FIRST:LAST: keep those frames)")->required();
+  sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
+  auto* range = sub->add_option("--range", o->bounds.range, "The frames to keep, FIRST:LAST (the file's frame numbers, both kept)");
+  sub->add_flag("--sign", o->sign, "Keep the sign gapless segment finds (with --context frames each side)")->excludes(range);
+  sub->add_option("--context", o->context, "With --sign: frames kept before and after the sign")
+      ->check(whole_number("frames", 0))
+      ->capture_default_str();
+  add_boundary_options(*sub, o->bounds);
+  sub->footer("Examples:\n  gapless trim take.c3d cut.c3d --range 120:480\n  gapless trim take.c3d@120:480 cut.c3d\n"
+              "  gapless trim take.c3d sign.c3d --sign --context 20");
+  sub->callback([o] { run_trim(*o); });
 }
 
 void add_fill(CLI::App& app) {
@@ -129,8 +150,10 @@ void add_fill(CLI::App& app) {
   sub->add_option("--min-valid", o->min_valid, "Leave markers with fewer valid frames than this")
       ->check(whole_number("frames", 0))
       ->capture_default_str();
-  sub->add_option("IN", o->in, "C3D file to read")->required();
-  sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
+  sub->add_flag("--dry-run", o->dry_run, "Say what would be filled (with --list: every gap) and write nothing; OUT may be left out");
+  sub->add_option("IN", o->in, "C3D file to read (IN@FIRST:LAST: only those frames)")->required();
+  sub->add_option("OUT", o->out, "C3D file to write (never the input)");
+  sub->footer("Examples:\n  gapless fill --method pchip raw.c3d filled.c3d\n  gapless fill --method auto --dry-run --list raw.c3d");
   sub->callback([o] { run_fill(*o); });
 }
 
@@ -254,7 +277,11 @@ void add_compare(CLI::App& app) {
   auto o = std::make_shared<compare_args>();
   auto* sub = app.add_subcommand("compare", "Compare a spliced sentence with the same sentence signed naturally");
   sub->add_option("SPLICED", o->spliced, "The spliced sentence (C3D)")->required();
-  sub->add_option("NATURAL", o->natural, "The natural take of the same sentence (C3D)")->required();
+  sub->add_option("NATURAL", o->natural,
+                  "The natural take of the same sentence (C3D): cut to its signing as gapless segment finds it, or "
+                  "NATURAL@FIRST:LAST")
+      ->required();
+  sub->add_flag("--whole-natural", o->whole_natural, "Compare with every frame of the natural take");
   sub->add_option("--speed-markers", o->speed_markers,
                   "Markers whose speed gives peak speed, SPARC and LDLJ (default: the natural take's hand markers)");
   sub->add_option("--dtw-band", o->band, "Sakoe-Chiba band of the DTW in frames (0: none)")
@@ -262,6 +289,8 @@ void add_compare(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--per-marker", o->per_marker, "Also print the error of every marker");
   sub->add_flag("--json", o->json, "Print JSON instead of a table");
+  sub->footer("Examples:\n  gapless compare cat-black.spliced.c3d cat-black.c3d\n"
+              "  gapless compare cat-black.spliced.c3d cat-black.c3d@140:372 --per-marker");
   sub->callback([o] { run_compare(*o); });
 }
 
@@ -416,6 +445,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "gapless 0.1.0");
   gapless::cli::add_info(app);
   gapless::cli::add_convert(app);
+  gapless::cli::add_trim(app);
   gapless::cli::add_fill(app);
   gapless::cli::add_filter(app);
   gapless::cli::add_clean(app);

@@ -33,6 +33,99 @@ namespace gapless::cli {
 
 namespace {
 
+/// A take's events at its own frame numbers: the EVENT group's, then the header's table.
+struct take_event {
+  long frame = 0;
+  c3d::trial_event event;
+};
+
+std::vector<take_event> events_of_take(const c3d::recording& rec) {
+  std::vector<take_event> out;
+  const double rate = rec.points.rate();
+  for (auto& e : c3d::events_of(rec)) out.push_back({c3d::frame_of_event(e.seconds, rate), std::move(e)});
+  for (const auto& e : rec.events)
+    out.push_back({rec.points.first_frame() + std::lround(double(e.time_seconds) * rate),
+                   c3d::trial_event{"General", e.label, "from the header's event table", "", 0}});
+  return out;
+}
+
+/// The name a sign goes by in the sentence's events: its file's stem and, for a take given with a
+/// range, that range ("cat", "story@120:480").
+std::string sign_name(const std::string& argument) {
+  const take_path t = parse_take_path(argument);
+  std::string name = std::filesystem::path(t.file).stem().string();
+  if (t.ranged()) name += "@" + (t.first ? std::to_string(*t.first) : "") + ":" + (t.last ? std::to_string(*t.last) : "");
+  return name;
+}
+
+/// The sentence's parts as events (a sign's name at its first frame; "Transition start" and
+/// "Transition end" at a transition's first and last frame), then every take's own events at
+/// the sentence frame their frame went to. Events whose frame the sentence does not keep are
+/// left out and said on `log`.
+std::vector<c3d::trial_event> sentence_events(const splice::sentence<double>& s, const std::vector<std::string>& in,
+                                              const std::vector<splice::sign<double>>& signs,
+                                              const std::vector<std::vector<take_event>>& own, const std::string& method,
+                                              std::ostream& log) {
+  const auto& c = s.clip;
+  const double rate = c.rate();
+  std::vector<c3d::trial_event> out;
+  const auto at = [&](index_type row) { return c3d::seconds_of_frame(c.frame_number(row), rate); };
+  for (const auto& p : s.parts) {
+    if (p.end <= p.begin) continue; // a transition of no frames
+    if (p.kind == splice::part_kind::sign) {
+      out.push_back({"General", sign_name(in[p.index]),
+                     "sign " + std::to_string(p.index + 1) + " of " + std::to_string(in.size()) + ": " + in[p.index] + ", " +
+                         std::to_string(p.end - p.begin) + " frames",
+                     "", at(p.begin)});
+    } else {
+      const std::string what = "transition " + std::to_string(p.index + 1) + ": " + sign_name(in[p.index]) + " to " +
+                               sign_name(in[p.index + 1]) + ", " + std::to_string(p.end - p.begin) + " frames (" + method + ")";
+      out.push_back({"General", "Transition start", what, "", at(p.begin)});
+      out.push_back({"General", "Transition end", what, "", at(p.end - 1)});
+    }
+  }
+  for (std::size_t k = 0; k < own.size(); ++k) {
+    if (own[k].empty()) continue;
+    // The sentence row each of the take's frames went to (the first, if several).
+    std::vector<index_type> row_of(std::size_t(signs[k].take.frames()), -1);
+    for (index_type r = 0; r < index_type(s.sources.size()); ++r)
+      if (const auto& src = s.sources[std::size_t(r)]; src.sign == int(k) && row_of[std::size_t(src.row)] < 0)
+        row_of[std::size_t(src.row)] = r;
+    std::vector<std::string> dropped;
+    for (const auto& e : own[k]) {
+      const long row = e.frame - signs[k].take.first_frame();
+      if (row >= 0 && row < signs[k].take.frames() && row_of[std::size_t(row)] >= 0) {
+        out.push_back(e.event);
+        out.back().seconds = at(row_of[std::size_t(row)]);
+      } else {
+        dropped.push_back(e.event.label + " at frame " + std::to_string(e.frame));
+      }
+    }
+    log << in[k] << ": " << own[k].size() - dropped.size() << " of its " << own[k].size()
+        << " events kept at their new frames";
+    if (!dropped.empty()) log << "; left out, their frames are not in the sentence: " << joined(dropped);
+    log << '\n';
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.seconds < b.seconds; });
+  return out;
+}
+
+/// What the sentence does not carry from the takes, in one line each (analog, force plates).
+void say_what_is_dropped(const std::vector<c3d::recording>& recs, const std::vector<std::string>& in, std::ostream& log) {
+  std::vector<std::string> analog, plates;
+  for (std::size_t k = 0; k < recs.size(); ++k) {
+    if (recs[k].analog.cols() > 0) analog.push_back(in[k] + " (" + std::to_string(recs[k].analog.cols()) + " channels)");
+    if (const auto* p = recs[k].find_parameter("FORCE_PLATFORM", "USED"); p && !p->as_integers().empty() && p->as_integers()[0] > 0)
+      plates.push_back(in[k] + " (" + std::to_string(p->as_integers()[0]) + ")");
+  }
+  if (!analog.empty())
+    log << "not written: the analog data of " << joined(analog)
+        << " — a transition has no samples to give it, and cut analog would not line up with its forces\n";
+  if (!plates.empty())
+    log << "not written: the force plates of " << joined(plates)
+        << " — each take's plates stand where it was recorded, and the sentence moves the takes\n";
+}
+
 /// Every hand's movements in every take: what the Fitts law and the arch ratio learn from.
 std::vector<splice::movement> natural_movements(const std::vector<splice::sign<double>>& signs,
                                                 const std::vector<std::string>& hands) {
@@ -105,6 +198,9 @@ void run_splice(const splice_args& o) {
                       " takes; give one for every take or one per take");
   std::vector<c3d::recording> recs;
   for (const auto& in : o.in) recs.push_back(load(in));
+  std::vector<std::vector<take_event>> own; // each take's events, kept at their new frames
+  for (const auto& rec : recs) own.push_back(events_of_take(rec));
+  say_what_is_dropped(recs, o.in, std::cout);
   const double rate = recs[0].points.rate();
   if (o.frames > 0 && double(o.frames) > std::floor(o.max_transition * rate))
     throw usage_error("--frames " + std::to_string(o.frames) + " is " + splice::detail::fixed(double(o.frames) / rate, 2) +
@@ -168,9 +264,13 @@ void run_splice(const splice_args& o) {
   const auto transition = body ? rotation_transition_named(o.method, *body, ts) : transition_named(o.method, ts);
   const auto s = concatenate_signs(signs, transition, duration, co);
   for (const auto& n : s.notes) std::cout << n << '\n';
-  save(recording_of(s.clip), o.in[0], o.out);
+  auto out = recording_of(s.clip);
+  const auto events = sentence_events(s, o.in, signs, own, o.method, std::cout);
+  c3d::set_events(out, events);
+  save(out, o.in[0], o.out);
   std::cout << "wrote " << o.out << ": " << s.clip.frames() << " frames (" << std::fixed << std::setprecision(2)
-            << double(s.clip.frames()) / s.clip.rate() << " s), " << s.clip.markers() << " markers\n";
+            << double(s.clip.frames()) / s.clip.rate() << " s), " << s.clip.markers() << " markers, " << events.size()
+            << " events\n";
   if (!o.annotations.empty()) {
     auto j = sentence_json(s, o.in, signs);
     j["output"] = o.out;

@@ -173,12 +173,15 @@ fails_with "segment of a take of gaps only is an error, not the whole take as th
 fails_with "segment of a take whose named hands have no valid frame is an error" \
   "the hands (RHAND (given)) have no two consecutive valid frames" "$gapless" segment --hands RHAND "$work/gaps.c3d"
 check "compare names the speed markers and how they were chosen" bash -c \
-  "'$gapless' compare '$work/raw.c3d' '$work/raw.c3d' | grep -q '^speed markers (peak speed, SPARC, LDLJ): RHAND (hands of the natural take, by name)$' &&
+  "'$gapless' compare --whole-natural '$work/raw.c3d' '$work/raw.c3d' | grep -q '^speed markers (peak speed, SPARC, LDLJ): RHAND (hands of the natural take, by name)$' &&
    '$gapless' compare --json --speed-markers RFIN '$work/raw.c3d' '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"speed_markers_rule\"]==\"given\" and d[\"speed_markers\"]==[\"RFIN\"], d'"
 check "compare: a take against itself is 0 mm off" bash -c \
-  "'$gapless' compare --json '$work/raw.c3d' '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"mean_mm\"]==0 and d[\"duration_error_s\"]==0 and d[\"speed_markers\"]==[\"RHAND\"], d'"
+  "'$gapless' compare --whole-natural --json '$work/raw.c3d' '$work/raw.c3d' | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"mean_mm\"]==0 and d[\"duration_error_s\"]==0 and d[\"speed_markers\"]==[\"RHAND\"], d'"
 check "compare prints the table" bash -c \
-  "'$gapless' compare --per-marker '$work/ab.c3d' '$work/raw.c3d' | grep -q '^duration error 6.25 s'"
+  "'$gapless' compare --whole-natural --per-marker '$work/ab.c3d' '$work/raw.c3d' | grep -q '^duration error 6.25 s'"
+check "compare cuts the natural take to its signing and says so; a range overrides" bash -c \
+  "'$gapless' compare '$work/ab.c3d' '$work/raw.c3d' | grep -q '^compared .*ab.c3d frames 1 to 1225 with .*raw.c3d frames [0-9]* to [0-9]*: its signing, as gapless segment finds it' &&
+   '$gapless' compare --json '$work/ab.c3d' '$work/raw.c3d@100:399' 2>/dev/null | python3 -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"natural_first_frame\"], d[\"natural_last_frame\"], d[\"duration_natural_s\"])==(100, 399, 3.0), d'"
 
 if [ -d "$data" ]; then
   check "info on a real DEC recording" bash -c "'$gapless' info '$data/Eb015vr.c3d' | grep -q 'markers:  26'"

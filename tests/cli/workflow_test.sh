@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# End-to-end tests of the sign workflow's editing commands: frame ranges (IN.c3d@FIRST:LAST) on
+# every command that reads a take, `gapless trim`, `info --gaps`, `fill --dry-run`, and the
+# C3D events that splice writes (read back by tests/cli/c3d_events.py, a reader written apart
+# from the tool's).
+# Usage: workflow_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
+source "$(dirname "$0")/harness.sh" "$@"
+events_py="$(dirname "$0")/c3d_events.py"
+py=python3
+
+"$gapless" synth "$work/s" --seed 3 >/dev/null || { echo "FAILED: synth"; exit 1; }
+s=$work/s
+
+# --- ranges ------------------------------------------------------------------------------
+check "info of FILE@FIRST:LAST describes only those frames, and says so on stderr" bash -c \
+  "'$gapless' info --json '$s/cat.c3d@50:149' 2>'$work/note' | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"first_frame\"], d[\"frames\"])==(50, 100), d' &&
+   grep -q 'cat.c3d@50:149: frames 50 to 149 (100 of ' '$work/note'"
+check "a range may leave out either end" bash -c \
+  "n=\$('$gapless' info --json '$s/cat.c3d' | $py -c 'import json,sys; print(json.load(sys.stdin)[\"frames\"])') &&
+   '$gapless' info --json '$s/cat.c3d@100:' 2>/dev/null | $py -c \"import json,sys; d=json.load(sys.stdin); assert (d['first_frame'], d['frames'])==(100, \$n-99), d\" &&
+   '$gapless' info --json '$s/cat.c3d@:10' 2>/dev/null | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"first_frame\"], d[\"frames\"])==(1, 10), d'"
+fails_with "a range outside the file names the frames it has" 'frames 1:5000 are not inside .*cat.c3d.s frames 1:' \
+  "$gapless" info "$s/cat.c3d@1:5000"
+fails_with "a reversed range is refused" "the range's first frame 200 is after its last 100" "$gapless" info "$s/cat.c3d@200:100"
+fails_with "a range that is not numbers is refused" "must be FIRST:LAST, whole frame numbers" "$gapless" info "$s/cat.c3d@a:b"
+fails_with "a missing file with a range is a missing file" 'cannot read ".*absent.c3d": no such file' "$gapless" info "$s/absent.c3d@1:10"
+check "a file whose name holds '@' is that file" bash -c \
+  "cp '$s/cat.c3d' '$work/take@1:2.c3d' && '$gapless' info --json '$work/take@1:2.c3d' | $py -c 'import json,sys; assert json.load(sys.stdin)[\"first_frame\"]==1'"
+fails_with "an output is never the input, range or not" "refusing to overwrite the input file" \
+  "$gapless" fill --method linear "$s/cat.c3d@1:100" "$s/cat.c3d"
+check "fill, filter, segment and plot read a range too" bash -c \
+  "'$gapless' fill --method pchip '$s/cat.c3d@20:220' '$work/f.c3d' >/dev/null 2>&1 &&
+   '$gapless' info --json '$work/f.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"first_frame\"], d[\"frames\"])==(20, 201), d' &&
+   '$gapless' filter --lowpass 8 '$s/cat.c3d@20:220' '$work/l.c3d' >/dev/null 2>&1 &&
+   '$gapless' segment --json '$s/cat.c3d@100:300' 2>/dev/null | $py -c 'import json,sys; d=json.load(sys.stdin); assert 100 <= d[\"first_frame\"] <= d[\"last_frame\"] <= 300, d' &&
+   '$gapless' plot '$s/cat.c3d@100:300' -o '$work/p.svg' >/dev/null 2>&1 && [ -s '$work/p.svg' ]"
+
+# --- trim --------------------------------------------------------------------------------
+check "trim --range keeps those frames with their numbers" bash -c \
+  "'$gapless' trim '$s/cat.c3d' '$work/t.c3d' --range 30:129 | grep -q '^kept frames 30 to 129 (100 of ' &&
+   '$gapless' info --json '$work/t.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"first_frame\"], d[\"frames\"])==(30, 100), d'"
+check "trim IN@FIRST:LAST is trim --range, byte for byte" bash -c \
+  "'$gapless' trim '$s/cat.c3d@30:129' '$work/t2.c3d' >/dev/null 2>&1 && cmp -s '$work/t.c3d' '$work/t2.c3d'"
+check "trim --sign keeps segment's sign and the context asked for" bash -c \
+  "read -r a b < <('$gapless' segment --json '$s/black.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); print(d[\"first_frame\"], d[\"last_frame\"])') &&
+   '$gapless' trim --sign --context 5 '$s/black.c3d' '$work/sign.c3d' | grep -q \"^kept frames \$((a - 5)) to \$((b + 5)) \" &&
+   '$gapless' info --json '$work/sign.c3d' | $py -c \"import json,sys; d=json.load(sys.stdin); assert (d['first_frame'], d['frames'])==(\$a-5, \$b-\$a+11), d\""
+fails_with "trim says what to keep" "say what to keep" "$gapless" trim "$s/cat.c3d" "$work/x.c3d"
+fails_with "trim: --range and --sign together are refused" "excludes" "$gapless" trim --sign --range 1:10 "$s/cat.c3d" "$work/x.c3d"
+check "trim writes nothing when it refuses" bash -c "[ ! -e '$work/x.c3d' ]"
+
+# --- info --gaps, fill --dry-run ---------------------------------------------------------
+check "info --gaps lists every gap with its frames; their sum is the missing total" bash -c \
+  "'$gapless' info --json --gaps '$s/cat-black.c3d' | $py -c 'import json,sys
+d=json.load(sys.stdin); g=d[\"gaps\"]
+assert g and sum(x[\"frames\"] for x in g)==d[\"total_missing_frames\"], d[\"total_missing_frames\"]
+assert all(x[\"last_frame\"]-x[\"first_frame\"]+1==x[\"frames\"] for x in g)
+inner=[x for x in g if x[\"kind\"]==\"interior\"]
+assert d[\"longest_interior_gap\"][\"frames\"]==max(x[\"frames\"] for x in inner), d[\"longest_interior_gap\"]' &&
+   '$gapless' info --gaps '$s/cat-black.c3d' | grep -q '^longest interior gap: .*, frames [0-9]* to [0-9]* ([0-9]* frames)$' &&
+   '$gapless' info --gaps '$s/cat-black.c3d' | grep -q '^every gap'"
+check "fill --dry-run says what it would fill and writes nothing" bash -c \
+  "'$gapless' fill --method pchip --dry-run --list '$s/cat-black.c3d' '$work/dry.c3d' | grep -q '^dry run: nothing written' &&
+   [ ! -e '$work/dry.c3d' ] && '$gapless' fill --method pchip --dry-run '$s/cat-black.c3d' | grep -q '^after: '"
+fails_with "fill without OUT and without --dry-run is refused" "OUT is required" "$gapless" fill --method pchip "$s/cat.c3d"
+
+# --- events ------------------------------------------------------------------------------
+check "splice writes its signs and transitions as C3D events an independent reader reads back" bash -c \
+  "'$gapless' splice '$s/cat.c3d' '$s/black.c3d' '$s/pretty.c3d' -o '$work/cbp.c3d' --annotations '$work/cbp.json' >/dev/null &&
+   $py '$events_py' '$work/cbp.c3d' > '$work/cbp.events.json' &&
+   $py -c 'import json
+e=json.load(open(\"$work/cbp.events.json\"))[\"events\"]; a=json.load(open(\"$work/cbp.json\"))
+labels=[x[\"label\"] for x in e]
+assert labels==[\"cat\",\"Transition start\",\"Transition end\",\"black\",\"Transition start\",\"Transition end\",\"pretty\"], labels
+parts=[p for p in a[\"parts\"] if p[\"frames\"]>0]
+want=[]
+for p in parts:
+  want += [p[\"first_frame\"]] if p[\"kind\"]==\"sign\" else [p[\"first_frame\"], p[\"last_frame\"]]
+assert [x[\"frame\"] for x in e]==want, ([x[\"frame\"] for x in e], want)
+assert all(x[\"context\"]==\"General\" for x in e) and \"cat to black\" in e[1][\"description\"], e'"
+check "info shows the events, as the independent reader reads them" bash -c \
+  "'$gapless' info --json '$work/cbp.c3d' | $py -c 'import json,sys
+d=json.load(sys.stdin); ind=json.load(open(\"$work/cbp.events.json\"))[\"events\"]
+assert [(x[\"frame\"], x[\"label\"], x[\"context\"], x[\"description\"]) for x in d[\"events\"]]==[(x[\"frame\"], x[\"label\"], x[\"context\"], x[\"description\"]) for x in ind], d[\"events\"]' &&
+   '$gapless' info '$work/cbp.c3d' | grep -q '^events:   7$'"
+check "splice keeps a take's own events at their new frames and says which it leaves out" bash -c \
+  "'$gapless' splice '$work/cbp.c3d' '$s/cat.c3d' --range 60:345 --range 100:250 --hands RHAND,LHAND -o '$work/again.c3d' > '$work/again.txt' &&
+   grep -q 'cbp.c3d: 6 of its 7 events kept at their new frames; left out, their frames are not in the sentence: cat at frame 1' '$work/again.txt' &&
+   $py '$events_py' '$work/again.c3d' | $py -c 'import json,sys
+e=json.load(sys.stdin)[\"events\"]; b=[x for x in e if x[\"label\"]==\"black\"]
+assert len(b)==1 and b[0][\"frame\"]==json.load(open(\"$work/cbp.events.json\"))[\"events\"][3][\"frame\"]-59, (b, e)'"
+check "trim keeps the events inside its frames (EVENT group times unchanged: frame 1 is 0 s)" bash -c \
+  "read -r f < <($py -c 'import json; print(json.load(open(\"$work/cbp.events.json\"))[\"events\"][3][\"frame\"])') &&
+   '$gapless' trim '$work/cbp.c3d@'\$f:\$((f + 10)) '$work/cut.c3d' | grep -q '^events: 1 kept, 6 outside' &&
+   $py '$events_py' '$work/cut.c3d' | $py -c \"import json,sys; e=json.load(sys.stdin)['events']; assert [(x['label'], x['frame']) for x in e]==[('black', \$f)], e\""
+
+if [ -d "$data" ]; then
+  check "trim of a real recording keeps its analog samples and header events with their frames" bash -c \
+    "'$gapless' trim '$data/Eb015pi.c3d@100:300' '$work/eb.c3d' > '$work/eb.txt' &&
+     grep -q '^analog: 16 channels, 804 samples kept' '$work/eb.txt' && grep -q '^events: 2 kept, 1 outside' '$work/eb.txt' &&
+     '$gapless' info --json '$work/eb.c3d' | $py -c 'import json,sys
+d=json.load(sys.stdin); assert [(x[\"frame\"], x[\"label\"]) for x in d[\"events\"]]==[(137, \"RIC\"), (271, \"RHS\")], d[\"events\"]
+assert d[\"analog_channels\"]==16 and d[\"first_frame\"]==100 and d[\"frames\"]==201, d'"
+  check "info lists Plug-in-Gait's 12 events (TIMES stored flat) at the frames the independent reader finds" bash -c \
+    "'$gapless' info --json '$data/PiG_Motion-FlatFoot-Full.c3d' > '$work/pig.json' &&
+     $py '$events_py' '$data/PiG_Motion-FlatFoot-Full.c3d' > '$work/pig.events.json' &&
+     $py -c 'import json
+d=json.load(open(\"$work/pig.json\"))[\"events\"]; i=json.load(open(\"$work/pig.events.json\"))[\"events\"]
+assert len(d)==12 and sorted((x[\"frame\"], x[\"context\"], x[\"label\"]) for x in d)==sorted((x[\"frame\"], x[\"context\"], x[\"label\"]) for x in i), (d, i)
+assert [x[\"frame\"] for x in d]==sorted(x[\"frame\"] for x in d) and min(x[\"frame\"] for x in d)==154, d'"
+  check "splice says it does not write analog data or force plates, and why" bash -c \
+    "'$gapless' splice --no-trim --no-align --hands RFT1 --frames 10 '$data/Eb015pi.c3d@1:100' '$data/Eb015pi.c3d@200:300' -o '$work/ebs.c3d' 2>/dev/null |
+     grep -q '^not written: the analog data of .*Eb015pi.c3d@1:100 (16 channels)'"
+fi
+
+finish
