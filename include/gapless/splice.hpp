@@ -5,6 +5,7 @@
 /// models, transition policies (and `any_transition`, one chosen at run time) and `concatenate`.
 
 #include "gapless/splice/align.hpp"
+#include "gapless/splice/all_signs.hpp"
 #include "gapless/splice/any_transition.hpp"
 #include "gapless/splice/automatic.hpp"
 #include "gapless/splice/boundaries.hpp"

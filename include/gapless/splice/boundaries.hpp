@@ -154,6 +154,47 @@ std::string rows_text(const boundary_context<Real>& c, index_type first, index_t
   return frame_text(c.take.frame_number(first)) + " to " + frame_text(c.take.frame_number(last));
 }
 
+/// The hands of `take` after checking it (two frames at least, a vertical axis of x, y or z,
+/// a guess `markers::guess_hands` does not refuse); `who` names the caller in the errors.
+template <std::floating_point Real>
+markers::hand_choice checked_hands(const clip<Real>& take, const boundary_options& o, const char* who) {
+  using gapless::detail::expects;
+  const index_type n = take.frames();
+  expects(n >= 2, [&] { return std::string(who) + ": the take has " + std::to_string(n) + " frames; need at least 2"; });
+  const int vertical = static_cast<int>(o.vertical_axis);
+  expects(vertical >= 0 && vertical <= 2,
+          [&] { return std::string(who) + ": vertical_axis " + std::to_string(vertical) + " is not x, y or z"; });
+  auto choice = markers::guess_hands(take, o.hands, o.vertical_axis);
+  expects(choice.refused.empty(),
+          [&] { return std::string(who) + ": " + choice.refused + "; name the hand markers (the hands option)"; });
+  return choice;
+}
+
+/// The peak of the hands' smoothed speed `s`; throws when no row has one (the hands have no
+/// two consecutive valid frames).
+template <std::floating_point Real>
+double measured_peak(const clip<Real>& take, const markers::hand_choice& choice, std::span<const double> s, const char* who) {
+  double peak = 0;
+  bool measured = false;
+  for (double v : s)
+    if (std::isfinite(v)) peak = std::max(peak, v), measured = true;
+  gapless::detail::expects(measured, [&] {
+    return std::string(who) + ": the hands (" + choice.describe(take) + ") have no two consecutive valid frames in the take's " +
+           std::to_string(take.frames()) +
+           " frames: no speed to find the sign by (fill the gaps first, name other hands, or give the range)";
+  });
+  return peak;
+}
+
+/// The hysteresis thresholds of the movement (mm/s): the hands certainly move above `high`
+/// and are still again below `low`, fractions of the peak speed with a floor.
+struct speed_thresholds {
+  double high = 0, low = 0;
+};
+inline speed_thresholds movement_thresholds(double peak, const boundary_options& o) {
+  return {std::max(o.start_fraction * peak, o.min_speed_mm_s), std::max(o.stop_fraction * peak, 0.5 * o.min_speed_mm_s)};
+}
+
 } // namespace detail
 
 /// The default rule: the sign is the stretch between the end of the lift out of rest and the
@@ -239,14 +280,7 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const Rule& rule, c
   using gapless::detail::expects;
   sign_boundaries out;
   const index_type n = take.frames();
-  expects(n >= 2, [&] { return "find_sign_boundaries: the take has " + std::to_string(n) + " frames; need at least 2"; });
-  const int vertical = static_cast<int>(o.vertical_axis);
-  expects(vertical >= 0 && vertical <= 2,
-          [&] { return "find_sign_boundaries: vertical_axis " + std::to_string(vertical) + " is not x, y or z"; });
-  const auto choice = markers::guess_hands(take, o.hands, o.vertical_axis);
-  expects(choice.refused.empty(), [&] {
-    return "find_sign_boundaries: " + choice.refused + "; name the hand markers (the hands option)";
-  });
+  const auto choice = detail::checked_hands(take, o, "find_sign_boundaries");
   const auto& hands = choice.markers;
   for (index_type m : hands) out.hands.push_back(take.marker_name(m));
   out.hands_chosen = choice.rule;
@@ -268,17 +302,10 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const Rule& rule, c
 
   const std::vector<double> s = hand_speed(take, hands, o.smoothing_s);
   const std::vector<double> h = hand_height(take, hands, o.vertical_axis);
-  double peak = 0;
-  bool measured = false;
-  for (double v : s)
-    if (std::isfinite(v)) peak = std::max(peak, v), measured = true;
-  expects(measured, [&] {
-    return "find_sign_boundaries: the hands (" + choice.describe(take) + ") have no two consecutive valid frames in the take's " +
-           std::to_string(n) + " frames: no speed to find the sign by (fill the gaps first, name other hands, or give the range)";
-  });
+  const double peak = detail::measured_peak(take, choice, s, "find_sign_boundaries");
   out.peak_speed_mm_s = peak;
-  const double high = std::max(o.start_fraction * peak, o.min_speed_mm_s);
-  const double low = std::max(o.stop_fraction * peak, 0.5 * o.min_speed_mm_s);
+  const detail::speed_thresholds thresholds = detail::movement_thresholds(peak, o);
+  const double high = thresholds.high, low = thresholds.low;
   auto speed = [&](index_type r) { return std::isfinite(s[std::size_t(r)]) ? s[std::size_t(r)] : 0.0; };
   index_type first_fast = -1, last_fast = -1;
   for (index_type r = 0; r < n; ++r)
