@@ -232,6 +232,13 @@ void set_events(recording& rec, const std::vector<trial_event>& events);
 long frame_of_event(double seconds, double rate_hz);
 double seconds_of_frame(long frame, double rate_hz);
 
+/// `rec` with only the points `keep` (indices into `rec.points`, in the order given, each at most
+/// once): their trajectories, roles, names, labels, descriptions, residuals and camera masks.
+/// Analog data, events and every parameter are kept (the writer rewrites POINT:LABELS, USED and
+/// the model-output lists from the points). Throws `gapless::invalid_argument` for an index
+/// out of range or given twice.
+recording select_points(const recording& rec, const std::vector<Eigen::Index>& keep);
+
 /// What `cut` kept and dropped, for the command that cut to say.
 struct cut_report {
   long first_frame = 0, last_frame = 0; ///< the frames kept (the file's numbering)

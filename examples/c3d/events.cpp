@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The EVENT group (trial events as Vicon Nexus and Mokka write them) and cutting a recording to
-// a range of its frames.
+// Editing a recording: the EVENT group (trial events as Vicon Nexus and Mokka write them),
+// cutting it to a range of its frames, keeping some of its points.
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -170,6 +171,40 @@ recording cut(const recording& rec, Eigen::Index begin, Eigen::Index end, cut_re
     if (r.events_dropped > 0) set_events(out, kept);
   }
   if (report) *report = r;
+  return out;
+}
+
+recording select_points(const recording& rec, const std::vector<Eigen::Index>& keep) {
+  const Eigen::Index points = rec.points.markers(), frames = rec.points.frames();
+  std::set<Eigen::Index> seen;
+  for (const Eigen::Index m : keep)
+    detail::expects(m >= 0 && m < points && seen.insert(m).second, [&] {
+      return "select_points: point " + std::to_string(m) + " is not one of the " + std::to_string(points) +
+             " points, or is given twice";
+    });
+  const auto n = static_cast<Eigen::Index>(keep.size());
+  std::vector<std::string> names;
+  std::vector<point_role> roles;
+  for (const Eigen::Index m : keep) names.push_back(rec.points.marker_name(m)), roles.push_back(rec.points.role(m));
+  clip<double>::matrix data(frames, 3 * n);
+  for (Eigen::Index k = 0; k < n; ++k) data.middleCols(3 * k, 3) = rec.points.data().middleCols(3 * keep[std::size_t(k)], 3);
+  recording out = rec;
+  out.points = clip<double>(names, std::move(data), rec.points.time());
+  out.points.set_roles(roles);
+  const auto column = [&](const auto& matrix) {
+    std::decay_t<decltype(matrix)> picked(matrix.rows(), n);
+    for (Eigen::Index k = 0; k < n; ++k) picked.col(k) = matrix.col(keep[std::size_t(k)]);
+    return picked;
+  };
+  if (rec.residuals.cols() == points) out.residuals = column(rec.residuals);
+  if (rec.camera_masks.cols() == points) out.camera_masks = column(rec.camera_masks);
+  out.labels.clear();
+  out.descriptions.clear();
+  for (const Eigen::Index m : keep) {
+    const auto i = std::size_t(m);
+    out.labels.push_back(i < rec.labels.size() ? rec.labels[i] : rec.points.marker_name(m));
+    out.descriptions.push_back(i < rec.descriptions.size() ? rec.descriptions[i] : "");
+  }
   return out;
 }
 

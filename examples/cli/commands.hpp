@@ -48,6 +48,12 @@ struct trim_args {
 };
 void run_trim(const trim_args& o);
 
+struct edit_args {
+  std::string in, out;
+  std::string merge, drop, keep, rename; ///< comma-separated: A+B[=C], names, names, OLD=NEW
+};
+void run_edit(const edit_args& o);
+
 struct fill_args {
   std::string in, out, method = "spline", edges = "leave", donors, markers;
   std::string template_name; ///< --template: calibrated to the take, the kinematic fill's skeleton
@@ -77,8 +83,19 @@ struct segment_args {
   std::string file;
   boundary_settings bounds;
   bool json = false;
+  bool all = false;    ///< --all: every sign of the take (splice::find_all_signs)
+  std::string events;  ///< --events OUT.c3d: a copy of the take with the signs as C3D events
+  double min_confidence = 0; ///< --min-confidence: with --all, only signs at least this clearly cut
 };
 void run_segment(const segment_args& o);
+
+struct split_args {
+  std::string in, dir;
+  boundary_settings bounds;
+  index_type context = 0;    ///< frames kept each side of every sign
+  double min_confidence = 0; ///< only signs at least this clearly cut
+};
+void run_split(const split_args& o);
 
 /// splice::concatenate_options{}.max_transition_seconds (splice.cpp), the default of
 /// `gapless splice --max-transition`.

@@ -123,6 +123,22 @@ void add_trim(CLI::App& app) {
   sub->callback([o] { run_trim(*o); });
 }
 
+void add_edit(CLI::App& app) {
+  auto o = std::make_shared<edit_args>();
+  auto* sub = app.add_subcommand("edit", "Merge, drop, keep or rename markers; everything else as read");
+  sub->add_option("IN", o->in, "C3D file to read (IN@FIRST:LAST: only those frames)")->required();
+  sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
+  sub->add_option("--merge", o->merge,
+                  "A+B: one marker recorded under two labels; A's gaps filled from B, B dropped (A+B=NEW also renames), "
+                  "comma-separated");
+  sub->add_option("--drop", o->drop, "Points to leave out, comma-separated");
+  sub->add_option("--keep", o->keep, "Only these points, comma-separated (the rest left out)");
+  sub->add_option("--rename", o->rename, "OLD=NEW, comma-separated");
+  sub->footer("Examples:\n  gapless edit take.c3d fixed.c3d --merge RFIN+RFIN2 --drop Unlabeled1\n"
+              "  gapless edit take.c3d renamed.c3d --rename Daphnee:WRIST=RWRA");
+  sub->callback([o] { run_edit(*o); });
+}
+
 void add_fill(CLI::App& app) {
   auto o = std::make_shared<fill_args>();
   auto* sub = app.add_subcommand("fill", "Fill marker gaps: channel by channel with a 1-D interpolant, or from other markers");
@@ -210,8 +226,31 @@ void add_segment(CLI::App& app) {
   sub->add_option("FILE", o->file, "C3D take to segment")->required();
   add_boundary_options(*sub, o->bounds);
   sub->add_option("--range", o->bounds.range, "The sign's frames FIRST:LAST given by hand (overrides the rule)");
+  sub->add_flag("--all", o->all, "Every sign of the take (signs separated by rests, or flowing into each other), with a "
+                                 "confidence each");
+  sub->add_option("--min-confidence", o->min_confidence, "With --all: leave out signs cut less clearly than this (0 to 1)")
+      ->check(finite_number("", 0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--events", o->events, "Write a copy of the take with the signs as C3D events (Sign start, Sign end)");
   sub->add_flag("--json", o->json, "Print JSON instead of text");
+  sub->footer("Examples:\n  gapless segment sign.c3d\n  gapless segment --all session.c3d --events session.signs.c3d");
   sub->callback([o] { run_segment(*o); });
+}
+
+void add_split(CLI::App& app) {
+  auto o = std::make_shared<split_args>();
+  auto* sub = app.add_subcommand("split", "Write one take per sign of a take holding several (the signs gapless segment --all finds)");
+  sub->add_option("IN", o->in, "C3D take of several signs (IN@FIRST:LAST: only those frames)")->required();
+  sub->add_option("-o,--output", o->dir, "Folder to write IN.01.c3d, IN.02.c3d, ... into (created if missing)")->required();
+  sub->add_option("--context", o->context, "Frames kept before and after every sign")
+      ->check(whole_number("frames", 0))
+      ->capture_default_str();
+  sub->add_option("--min-confidence", o->min_confidence, "Leave out signs cut less clearly than this (0 to 1)")
+      ->check(finite_number("", 0.0, 1.0))
+      ->capture_default_str();
+  add_boundary_options(*sub, o->bounds);
+  sub->footer("Example: gapless split session.c3d -o signs --context 30");
+  sub->callback([o] { run_split(*o); });
 }
 
 void add_splice(CLI::App& app) {
@@ -336,19 +375,30 @@ void add_plot(CLI::App& app) {
   sub->add_option("--labels", o->labels, "Legend labels of the takes, comma-separated (default: the file names)");
   sub->add_option("--range", o->range, "Only the frames FIRST:LAST of the first take (its frame numbers)");
   sub->add_option("--title", o->title, "Title of the figure (default: the file names)");
+  sub->add_option("--time", o->time, "The time axis of trajectories: seconds from the first frame, frame numbers, or both")
+      ->check(CLI::IsMember({"seconds", "frames", "both"}))
+      ->capture_default_str();
+  sub->add_option("--vertical", o->vertical,
+                  "The up of the paths' front and side projections (auto: the axis the head is above the trunk along, else "
+                  "POINT:Y_SCREEN, else z)")
+      ->check(CLI::IsMember({"auto", "x", "y", "z"}))
+      ->capture_default_str();
   sub->callback([o] { run_plot(*o); });
 }
 
 void add_view(CLI::App& app) {
   auto o = std::make_shared<view_request>();
-  auto* sub = app.add_subcommand("view", "Write a self-contained HTML page that plays one or two takes as stick figures");
+  auto* sub = app.add_subcommand("view", "Write a self-contained HTML page that plays one or two takes as stick figures, "
+                                             "with their events, a floor grid and axes");
   sub->add_option("IN", o->in, "C3D take to play (the spliced sentence, with --annotations)")->required();
   sub->add_option("IN2", o->in2, "A second take to play beside it, in step (say the natural sentence)");
   sub->add_option("-o,--output", o->out, "HTML file to write (never one of the inputs)")->required();
   sub->add_option("--labels", o->labels, "Names of the takes on the page, comma-separated (default: the file names)");
   sub->add_option("--annotations", o->annotations,
                   "gapless splice --annotations JSON of the first take: its transitions are marked on the timeline");
-  sub->add_option("--links", o->links, "More segment lines to draw, as A-B pairs, comma-separated");
+  sub->add_option("--links", o->links,
+                  "More segment lines to draw, as A-B pairs, comma-separated (beside the known marker sets' lines and the "
+                  "rigid pairs of markers no set names)");
   sub->add_option("--trail", o->trail, "Seconds of trail behind the hand markers (0: trails off)")
       ->check(finite_number("seconds", 0.0, 60.0))
       ->capture_default_str();
@@ -446,10 +496,12 @@ int main(int argc, char** argv) {
   gapless::cli::add_info(app);
   gapless::cli::add_convert(app);
   gapless::cli::add_trim(app);
+  gapless::cli::add_edit(app);
   gapless::cli::add_fill(app);
   gapless::cli::add_filter(app);
   gapless::cli::add_clean(app);
   gapless::cli::add_segment(app);
+  gapless::cli::add_split(app);
   gapless::cli::add_splice(app);
   gapless::cli::add_compare(app);
   gapless::cli::add_synth(app);

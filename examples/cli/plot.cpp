@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // gapless plot IN.c3d [IN2.c3d] -o OUT.svg [--kind trajectories|paths] [--markers A,B]
 //              [--raw RAW.c3d] [--annotations SPLICE.json] [--labels "A,B"] [--range FIRST:LAST]
-//              [--title T]
+//              [--title T] [--time seconds|frames|both] [--vertical auto|x|y|z]
 // — SVG figures: x, y, z of markers against time, or their 3D paths in three projections;
 // up to two takes overlaid, gaps, filled samples and splice transitions marked.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include <gapless/markers.hpp>
 #include <gapless/splice.hpp>
 
 #include "checks.hpp"
@@ -78,6 +80,17 @@ std::vector<std::string> chosen_markers(const take& first, const std::string& li
   const auto hands = guess_hands(c);
   if (hands.refused.empty())
     for (index_type m : hands.markers) (valid_frames(c, m) > 0 ? names : empty).push_back(c.marker_name(m));
+  // The markers named like hands (or wrists) that have no data, which the guess passes over.
+  for (const auto& [key, longest] : markers::hand_name_rules) {
+    std::vector<std::string> named;
+    for (index_type m = 0; m < c.markers(); ++m)
+      if (const std::string l = markers::marker_label(c.marker_name(m)); l.size() <= longest && l.find(key) != std::string::npos)
+        named.push_back(c.marker_name(m));
+    if (named.empty()) continue;
+    for (const auto& n : named)
+      if (valid_frames(c, c.marker_index(n)) == 0 && std::find(empty.begin(), empty.end(), n) == empty.end()) empty.push_back(n);
+    break;
+  }
   std::string why = "the hand markers";
   if (names.empty()) {
     std::vector<std::pair<index_type, index_type>> valid; // valid frames, marker
@@ -147,11 +160,11 @@ struct frame {
 const svg::text_style tick_label{.class_name = "tick-label", .size = 10, .fill = "#444"};
 
 /// Background, grid, and tick labels (left; bottom when `bottom_labels`) of a plot area.
-void draw_axes(svg::document& doc, const frame& f, int x_intervals, int y_intervals, bool bottom_labels) {
+void draw_axes(svg::document& doc, const frame& f, int x_intervals, int y_intervals, bool bottom_labels, bool x_grid = true) {
   doc.rect(f.left, f.top, f.width, f.height, {.class_name = "plot-area", .fill = "#ffffff", .stroke = "#999999"});
   const auto xt = svg::nice_ticks(f.x_lo, f.x_hi, x_intervals), yt = svg::nice_ticks(f.y_lo, f.y_hi, y_intervals);
   const svg::style grid{.class_name = "grid", .stroke = "#e6e6e6"};
-  for (double v : xt.values) {
+  for (double v : x_grid ? xt.values : std::vector<double>{}) {
     doc.line(f.px(v), f.top, f.px(v), f.top + f.height, grid);
     if (!bottom_labels) continue;
     auto s = tick_label;
@@ -166,10 +179,30 @@ void draw_axes(svg::document& doc, const frame& f, int x_intervals, int y_interv
   }
 }
 
+/// Frame numbers under a time axis (x in seconds from the take's first frame, numbered
+/// `first_frame`): whole frames at nice steps, labels (class "frame-label") `below` pixels under
+/// the plot area, and their grid lines when `grid`.
+void draw_frame_ticks(svg::document& doc, const frame& f, long first_frame, double rate, double below, bool labels, bool grid) {
+  const double lo = static_cast<double>(first_frame) + f.x_lo * rate, hi = static_cast<double>(first_frame) + f.x_hi * rate;
+  auto ticks = svg::nice_ticks(lo, hi, 10);
+  const svg::style grid_style{.class_name = "grid", .stroke = "#e6e6e6"};
+  for (double v : ticks.values) {
+    if (std::abs(v - std::round(v)) > 1e-9) continue; // steps under one frame: whole frames only
+    const double x = f.px((v - static_cast<double>(first_frame)) / rate);
+    if (grid) doc.line(x, f.top, x, f.top + f.height, grid_style);
+    if (!labels) continue;
+    auto s = tick_label;
+    s.class_name = "frame-label";
+    s.anchor = "middle";
+    if (!grid) s.fill = "#777";
+    doc.text(x, f.top + f.height + below, svg::number(v, 0), s);
+  }
+}
+
 void draw_axis_titles(svg::document& doc, const frame& f, const std::string& x_title, const std::string& y_title,
-                      double y_title_offset) {
+                      double y_title_offset, double x_title_below = 28) {
   const svg::text_style s{.class_name = "axis-title", .size = 11, .anchor = "middle"};
-  if (!x_title.empty()) doc.text(f.left + f.width / 2, f.top + f.height + 28, x_title, s);
+  if (!x_title.empty()) doc.text(f.left + f.width / 2, f.top + f.height + x_title_below, x_title, s);
   auto rotated = s;
   rotated.rotate = -90;
   doc.text(f.left - y_title_offset, f.top + f.height / 2, y_title, rotated);
@@ -214,6 +247,8 @@ struct figure {
   std::optional<take> raw; // the first take before filling
   std::vector<transition> transitions;
   std::string title;
+  std::string time = "seconds"; // the time axis: seconds, frames or both
+  axis vertical = axis::z;      // the paths' up
 };
 
 constexpr double page_top = 64, title_y = 26, legend_y = 48;
@@ -244,7 +279,10 @@ void draw_title_and_legend(svg::document& doc, const figure& fig, double left, b
 
 constexpr double traj_width = 960, traj_left = 78, traj_right = 24, panel_height = 110, panel_gap = 10,
                  group_header = 22, group_bottom = 36, group_gap = 14;
-constexpr double group_height = group_header + 3 * panel_height + 2 * panel_gap + group_bottom + group_gap;
+/// The height of a marker's three panels: more under the last with two rows of time labels.
+double group_height(const figure& fig) {
+  return group_header + 3 * panel_height + 2 * panel_gap + group_bottom + (fig.time == "both" ? 14 : 0) + group_gap;
+}
 
 void draw_panel(svg::document& doc, const figure& fig, std::size_t k, int a, const frame& f) {
   const auto& first = fig.takes[0].points;
@@ -254,7 +292,10 @@ void draw_panel(svg::document& doc, const figure& fig, std::size_t k, int a, con
                  t1 = std::min(f.x_hi, first.seconds(r.second - 1) + dt / 2);
     if (t1 > t0) doc.rect(f.px(t0), f.top, f.px(t1) - f.px(t0), f.height, s);
   };
-  draw_axes(doc, f, 10, 4, a == 2);
+  const bool seconds = fig.time != "frames";
+  draw_axes(doc, f, 10, 4, a == 2 && seconds, seconds);
+  if (fig.time != "seconds")
+    draw_frame_ticks(doc, f, first.first_frame(), first.rate(), seconds ? 27 : 13, a == 2, !seconds);
   for (const auto& t : fig.transitions) {
     band(t.span, {.class_name = "transition", .fill = transition_colour, .opacity = band_opacity});
     if (a == 0 && t.span.second > fig.spans[0].first && t.span.first < fig.spans[0].second) {
@@ -295,14 +336,14 @@ void draw_panel(svg::document& doc, const figure& fig, std::size_t k, int a, con
 }
 
 svg::document trajectories(const figure& fig) {
-  const double height = page_top + group_height * static_cast<double>(fig.markers.size());
+  const double height = page_top + group_height(fig) * static_cast<double>(fig.markers.size());
   svg::document doc(traj_width, height);
   draw_title_and_legend(doc, fig, traj_left, false);
   const auto& first = fig.takes[0].points;
   double t_lo = first.seconds(fig.spans[0].first), t_hi = first.seconds(fig.spans[0].second - 1);
   if (t_hi <= t_lo) t_hi = t_lo + 1.0 / first.rate();
   for (std::size_t k = 0; k < fig.markers.size(); ++k) {
-    const double top = page_top + group_height * static_cast<double>(k);
+    const double top = page_top + group_height(fig) * static_cast<double>(k);
     doc.begin_group("marker", fig.markers[k]);
     doc.text(traj_left, top + 15, fig.markers[k], {.class_name = "marker-name", .size = 13, .bold = true});
     for (int a = 0; a < 3; ++a) {
@@ -312,7 +353,8 @@ svg::document trajectories(const figure& fig) {
                     panel_height, t_lo, t_hi, lo - pad, hi + pad};
       doc.begin_group("panel", fig.markers[k] + " " + axis_names[a]);
       draw_panel(doc, fig, k, a, f);
-      draw_axis_titles(doc, f, a == 2 ? "time (s)" : "", std::string(axis_names[a]) + " (mm)", 58);
+      const std::string time_title = fig.time == "frames" ? "frame" : fig.time == "both" ? "time (s), frame below" : "time (s)";
+      draw_axis_titles(doc, f, a == 2 ? time_title : "", std::string(axis_names[a]) + " (mm)", 58, fig.time == "both" ? 42 : 28);
       doc.end_group();
     }
     doc.end_group();
@@ -323,14 +365,21 @@ svg::document trajectories(const figure& fig) {
 // --- paths: three projections with equal aspect ---------------------------------------------
 
 constexpr double proj_box = 260, proj_left = 66, proj_right = 18, proj_pad = 12, proj_bottom = 36, proj_gap = 18;
-constexpr double proj_group_height = group_header + proj_box + proj_bottom + proj_gap;
+constexpr double proj_header = 40; // the marker's name, then the projections' titles
+constexpr double proj_group_height = proj_header + proj_box + proj_bottom + proj_gap;
 constexpr double paths_width = 2 * proj_pad + 3 * (proj_left + proj_box + proj_right);
 
 struct projection {
   const char* name;
   int horizontal, vertical;
 };
-constexpr projection projections[] = {{"front", 0, 2}, {"side", 1, 2}, {"top", 0, 1}};
+
+/// Front (across, up), side (depth, up) and top (across, depth) for `up` the vertical axis, the
+/// other two taken in the right-handed turn after it: x and y for z up, z and x for y up.
+std::array<projection, 3> projections_for(axis up) {
+  const int v = static_cast<int>(up), across = (v + 1) % 3, depth = (v + 2) % 3;
+  return {{{"front", across, v}, {"side", depth, v}, {"top", across, depth}}};
+}
 
 svg::document paths(const figure& fig) {
   const double height = page_top + proj_group_height * static_cast<double>(fig.markers.size());
@@ -348,16 +397,19 @@ svg::document paths(const figure& fig) {
       extent = std::max(extent, range[a].second - range[a].first);
     }
     extent *= 1.08;
-    for (std::size_t p = 0; p < std::size(projections); ++p) {
+    const auto projections = projections_for(fig.vertical);
+    for (std::size_t p = 0; p < projections.size(); ++p) {
       const auto& pr = projections[p];
       const double h_mid = (range[pr.horizontal].first + range[pr.horizontal].second) / 2,
                    v_mid = (range[pr.vertical].first + range[pr.vertical].second) / 2;
       const frame f{proj_pad + proj_left + static_cast<double>(p) * (proj_left + proj_box + proj_right),
-                    top + group_header, proj_box, proj_box, h_mid - extent / 2, h_mid + extent / 2,
+                    top + proj_header, proj_box, proj_box, h_mid - extent / 2, h_mid + extent / 2,
                     v_mid - extent / 2, v_mid + extent / 2};
       const std::string h_name = axis_names[pr.horizontal], v_name = axis_names[pr.vertical];
       doc.begin_group("projection", fig.markers[k] + " " + pr.name + " (" + h_name + ", " + v_name + ")");
       draw_axes(doc, f, 5, 5, true);
+      doc.text(f.left + f.width / 2, f.top - 7, std::string(pr.name) + " (" + h_name + ", " + v_name + ")",
+               {.class_name = "projection-title", .size = 12, .anchor = "middle", .bold = true});
       const auto at = [&](const clip<double>& c, index_type m, index_type r) {
         return svg::point{f.px(c.data()(r, 3 * m + pr.horizontal)), f.py(c.data()(r, 3 * m + pr.vertical))};
       };
@@ -401,6 +453,19 @@ svg::document paths(const figure& fig) {
   return doc;
 }
 
+/// The vertical axis of the paths: the axis along which the head is above the trunk when the
+/// names say so (markers::detect_vertical), else the file's POINT:Y_SCREEN, else z.
+markers::vertical_choice plot_vertical(const c3d::recording& rec) {
+  std::optional<markers::vertical_choice> y_screen;
+  if (const auto* p = rec.find_parameter("POINT", "Y_SCREEN"); p && p->type == c3d::parameter_type::character) {
+    const std::string s = markers::detail::upper(p->as_string());
+    for (int a = 0; a < 3; ++a)
+      if (s == std::string("+") + "XYZ"[a] || s == std::string(1, "XYZ"[a]))
+        y_screen = markers::vertical_choice{static_cast<axis>(a), "POINT:Y_SCREEN " + p->as_string()};
+  }
+  return markers::detect_vertical(rec.points, y_screen);
+}
+
 } // namespace
 
 std::string write_plot(const plot_request& r) {
@@ -413,8 +478,13 @@ std::string write_plot(const plot_request& r) {
   if (!labels.empty() && labels.size() != r.in.size())
     throw usage_error("--labels gives " + count_of(labels.size(), "label") + " for " + count_of(r.in.size(), "input"));
   figure fig;
-  for (std::size_t i = 0; i < r.in.size(); ++i)
-    fig.takes.push_back({r.in[i], labels.empty() ? file_name(r.in[i]) : labels[i], load(r.in[i]).points, {}});
+  std::optional<markers::vertical_choice> up;
+  if (r.kind == "paths" && r.vertical != "auto") up = markers::vertical_choice{axis_named(r.vertical), "--vertical"};
+  for (std::size_t i = 0; i < r.in.size(); ++i) {
+    auto rec = load(r.in[i]);
+    if (i == 0 && r.kind == "paths" && !up) up = plot_vertical(rec);
+    fig.takes.push_back({r.in[i], labels.empty() ? file_name(r.in[i]) : labels[i], std::move(rec.points), {}});
+  }
   if (!r.raw.empty()) fig.raw = take{r.raw, file_name(r.raw), load(r.raw).points, {}};
   const auto& first = fig.takes[0];
   for (const take* t : {fig.takes.size() > 1 ? &fig.takes[1] : nullptr, fig.raw ? &*fig.raw : nullptr})
@@ -431,6 +501,8 @@ std::string write_plot(const plot_request& r) {
   for (const auto& t : fig.takes)
     fig.spans.emplace_back(std::min(shown.first, t.points.frames()), std::min(shown.second, t.points.frames()));
   if (!r.annotations.empty()) fig.transitions = read_transitions(r.annotations, first);
+  fig.time = r.time;
+  if (up) fig.vertical = up->vertical;
   fig.title = r.title;
   if (fig.title.empty())
     for (std::size_t i = 0; i < fig.takes.size(); ++i) fig.title += (i ? " vs " : "") + file_name(fig.takes[i].file);
@@ -439,7 +511,8 @@ std::string write_plot(const plot_request& r) {
   std::ofstream file(r.out, std::ios::binary);
   file << doc.str();
   if (!file) throw usage_error("cannot write \"" + r.out + "\"");
-  return r.kind + " of " + count_of(fig.markers.size(), "marker") + " from " + count_of(fig.takes.size(), "take");
+  return r.kind + " of " + count_of(fig.markers.size(), "marker") + " from " + count_of(fig.takes.size(), "take") +
+         (up ? std::string(", vertical axis ") + axis_names[static_cast<int>(up->vertical)] + " (" + up->reason + ")" : "");
 }
 
 void run_plot(const plot_request& o) {

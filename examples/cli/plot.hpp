@@ -11,6 +11,8 @@ namespace gapless::cli {
 struct plot_request {
   std::vector<std::string> in;
   std::string out, kind = "trajectories", markers, raw, annotations, labels, range, title;
+  std::string time = "seconds"; ///< the time axis of trajectories: seconds, frames or both
+  std::string vertical = "auto"; ///< the up of the paths' projections: auto, x, y or z
 };
 
 /// Draws the figure `r` asks for into `r.out`; returns what it drew ("trajectories of 2

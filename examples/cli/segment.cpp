@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
-// gapless segment IN.c3d [--rule speed|space] [--hands A,B] [--range FIRST:LAST]
-//                 [--space-fraction F] [--vertical x|y|z] [--json]
-// — where the sign starts and ends in a take recorded from and back to rest, and why.
+// gapless segment IN.c3d [--all [--min-confidence C]] [--rule speed|space] [--hands A,B] [--range FIRST:LAST]
+//                 [--space-fraction F] [--vertical x|y|z] [--events OUT.c3d] [--json]
+// — where the sign (or, with --all, every sign) starts and ends in a take, and why;
+// gapless split IN.c3d -o DIR — one take per sign.
+#include <algorithm>
 #include <charconv>
+#include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -114,6 +118,41 @@ splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const bou
   return splice::find_sign_boundaries(take, splice::speed_minima{.space_fraction = s.space_fraction}, o);
 }
 
+splice::all_signs find_all_signs(const clip<double>& take, const boundary_settings& s, double min_confidence) {
+  if (s.rule != "speed")
+    throw usage_error("--all cuts every sign with the speed rule (rests, then transitions by hand speed); leave out --rule " + s.rule);
+  if (!s.range.empty()) throw usage_error("--range gives one sign by hand; --all finds every sign (give one or the other)");
+  splice::all_signs_options o;
+  o.boundaries = s.options(take);
+  o.rule.space_fraction = s.space_fraction;
+  auto found = splice::find_all_signs(take, o);
+  if (min_confidence > 0) {
+    const auto before = found.signs.size();
+    std::erase_if(found.signs, [&](const splice::found_sign& f) { return f.confidence < min_confidence; });
+    if (found.signs.size() < before)
+      found.notes.push_back(std::to_string(before - found.signs.size()) + " of " + std::to_string(before) +
+                            " signs left out: confidence below " + number_text(min_confidence));
+  }
+  return found;
+}
+
+nlohmann::json all_signs_json(const clip<double>& take, const splice::all_signs& a) {
+  nlohmann::json signs = nlohmann::json::array();
+  for (const auto& f : a.signs)
+    signs.push_back({{"first_frame", take.frame_number(f.begin)},
+                     {"last_frame", take.frame_number(f.end - 1)},
+                     {"begin_row", f.begin},
+                     {"end_row", f.end},
+                     {"frames", f.end - f.begin},
+                     {"confidence", f.confidence},
+                     {"notes", f.notes}});
+  return {{"signs", signs},
+          {"hands", a.hands},
+          {"hands_rule", hands_rule_name(a.hands_chosen)},
+          {"peak_speed_mm_s", a.peak_speed_mm_s},
+          {"notes", a.notes}};
+}
+
 std::string hands_rule_name(markers::hands_rule r) {
   return r == markers::hands_rule::given ? "given" : r == markers::hands_rule::by_name ? "by name" : "by movement";
 }
@@ -134,14 +173,74 @@ nlohmann::json boundaries_json(const clip<double>& take, const splice::sign_boun
           {"notes", b.notes}};
 }
 
+namespace {
+
+/// `rec` with the signs as events of the EVENT group ("Sign start" and "Sign end" at each sign's
+/// first and last frame, context General, after the events the file had), written to `out`.
+void write_sign_events(c3d::recording rec, const std::vector<std::pair<index_type, index_type>>& signs,
+                       const std::vector<double>& confidence, const std::string& in, const std::string& out) {
+  auto events = c3d::events_of(rec);
+  const auto& c = rec.points;
+  for (std::size_t k = 0; k < signs.size(); ++k) {
+    const std::string what = "sign " + std::to_string(k + 1) + " of " + std::to_string(signs.size()) + " (gapless segment" +
+                             (confidence.empty() ? std::string(")") : ", confidence " + number_text(confidence[k]) + ")");
+    events.push_back({"General", "Sign start", what, "", c3d::seconds_of_frame(c.frame_number(signs[k].first), c.rate())});
+    events.push_back({"General", "Sign end", what, "", c3d::seconds_of_frame(c.frame_number(signs[k].second - 1), c.rate())});
+  }
+  c3d::set_events(rec, events);
+  save(rec, in, out);
+  std::cout << "wrote " << out << ": a copy of the take with " << 2 * signs.size() << " sign events (Sign start, Sign end)\n";
+}
+
+/// Throws usage_error unless the take's hands can be guessed (or are given).
+void check_hands(const clip<double>& take, const boundary_settings& s, const std::string& file) {
+  const auto bo = s.options(take);
+  if (const auto choice = guess_hands(take, bo.hands, bo.vertical_axis); !choice.refused.empty())
+    throw usage_error(file + ": " + choice.refused + "; name the hand markers with --hands");
+}
+
+void print_all_signs(const clip<double>& take, const splice::all_signs& a) {
+  std::cout << "signs:    " << a.signs.size() << '\n';
+  for (std::size_t k = 0; k < a.signs.size(); ++k) {
+    const auto& f = a.signs[k];
+    std::cout << "  " << std::setw(3) << k + 1 << "  frames " << take.frame_number(f.begin) << " to " << take.frame_number(f.end - 1)
+              << " (" << f.end - f.begin << " frames, " << std::fixed << std::setprecision(2) << double(f.end - f.begin) / take.rate()
+              << " s)  confidence " << f.confidence << '\n';
+  }
+  std::cout << "hands:    " << joined(a.hands) << " (" << hands_rule_name(a.hands_chosen) << ")\nwhy:\n";
+  for (const auto& n : a.notes) std::cout << "  " << n << '\n';
+  for (std::size_t k = 0; k < a.signs.size(); ++k)
+    for (const auto& n : a.signs[k].notes) std::cout << "  sign " << k + 1 << ": " << n << '\n';
+}
+
+} // namespace
+
 void run_segment(const segment_args& o) {
-  check_files({o.file}, {});
+  check_files({o.file}, {o.events});
+  if (o.min_confidence > 0 && !o.all) throw usage_error("--min-confidence goes with --all (one sign has no neighbours to be told from)");
   const auto rec = load(o.file);
   const auto& take = rec.points;
-  const auto bo = o.bounds.options(take);
-  if (const auto choice = guess_hands(take, bo.hands, bo.vertical_axis); !choice.refused.empty())
-    throw usage_error(o.file + ": " + choice.refused + "; name the hand markers with --hands");
+  check_hands(take, o.bounds, o.file);
+  if (o.all) {
+    const auto a = find_all_signs(take, o.bounds, o.min_confidence);
+    if (o.json) {
+      auto j = all_signs_json(take, a);
+      j["file"] = o.file;
+      std::cout << json_text(j, 2) << '\n';
+    } else {
+      std::cout << "file:     " << o.file << '\n';
+      print_all_signs(take, a);
+    }
+    if (!o.events.empty()) {
+      std::vector<std::pair<index_type, index_type>> rows;
+      std::vector<double> confidence;
+      for (const auto& f : a.signs) rows.emplace_back(f.begin, f.end), confidence.push_back(f.confidence);
+      write_sign_events(rec, rows, confidence, o.file, o.events);
+    }
+    return;
+  }
   const auto b = find_sign_boundaries(take, o.bounds);
+  if (!o.events.empty()) write_sign_events(rec, {{b.begin, b.end}}, {}, o.file, o.events);
   if (o.json) {
     auto j = boundaries_json(take, b);
     j["file"] = o.file;
@@ -158,6 +257,41 @@ void run_segment(const segment_args& o) {
   for (std::size_t i = 0; i < b.hands.size(); ++i) std::cout << (i ? ", " : "") << b.hands[i];
   std::cout << " (" << hands_rule_name(b.hands_chosen) << ")\nwhy:\n";
   for (const auto& n : b.notes) std::cout << "  " << n << '\n';
+}
+
+} // namespace gapless::cli
+
+namespace gapless::cli {
+
+void run_split(const split_args& o) {
+  check_files({o.in}, {});
+  check_output_folder(o.dir);
+  const auto whole = load_whole(o.in);
+  const take_path in = parse_take_path(o.in);
+  const auto [from, to] = rows_of(in, whole.points);
+  const auto rec = in.ranged() ? c3d::cut(whole, from, to) : whole;
+  const auto& take = rec.points;
+  check_hands(take, o.bounds, o.in);
+  const auto a = find_all_signs(take, o.bounds, o.min_confidence);
+  if (a.signs.empty()) throw usage_error(o.in + ": no sign found (the hands never move faster than the thresholds); nothing written");
+  std::filesystem::create_directories(o.dir);
+  const std::string stem = std::filesystem::path(in.file).stem().string();
+  const int width = a.signs.size() >= 100 ? 3 : 2;
+  std::cout << o.in << ": " << a.signs.size() << (a.signs.size() == 1 ? " sign" : " signs") << '\n';
+  for (std::size_t k = 0; k < a.signs.size(); ++k) {
+    const auto& f = a.signs[k];
+    const index_type begin = std::max<index_type>(0, f.begin - o.context) + from;
+    const index_type end = std::min<index_type>(take.frames(), f.end + o.context) + from;
+    std::ostringstream name;
+    name << stem << '.' << std::setw(width) << std::setfill('0') << k + 1 << ".c3d";
+    const auto out = (std::filesystem::path(o.dir) / name.str()).string();
+    check_files({}, {out});
+    c3d::cut_report report;
+    save(c3d::cut(whole, begin, end, &report), o.in, out);
+    std::cout << "  " << out << ": frames " << report.first_frame << " to " << report.last_frame << " (sign "
+              << take.frame_number(f.begin) << " to " << take.frame_number(f.end - 1) << ", confidence " << std::fixed
+              << std::setprecision(2) << f.confidence << ")\n";
+  }
 }
 
 } // namespace gapless::cli

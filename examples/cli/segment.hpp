@@ -34,6 +34,13 @@ markers::hand_choice guess_hands(const clip<double>& take, const std::vector<std
 /// --space-fraction; the defaults are the library's.
 splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const boundary_settings& s = {});
 
+/// splice::find_all_signs with the boundary options of `s` (its --rule must be speed, and no
+/// --range), compiled once here; signs below `min_confidence` are left out (and noted).
+splice::all_signs find_all_signs(const clip<double>& take, const boundary_settings& s, double min_confidence = 0);
+
+/// Every sign as JSON, in the take's frame numbers and rows.
+nlohmann::json all_signs_json(const clip<double>& take, const splice::all_signs& a);
+
 /// "given", "by name" or "by movement".
 std::string hands_rule_name(markers::hands_rule r);
 

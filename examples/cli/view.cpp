@@ -43,14 +43,21 @@ namespace {
 using markers::marker_pair;
 using markers::detail::upper; // one upper-casing for marker names, as the markers room matches them
 
-/// The markers a C3D file stores as points but that are model outputs (Plug-in-Gait's angles,
-/// forces, moments, powers): POINT:ANGLES, FORCES, MOMENTS, POWERS, SCALARS, REACTIONS.
-std::set<std::string> model_outputs(const c3d::recording& rec) {
-  std::set<std::string> out;
-  for (const char* kind : {"ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS"})
-    if (const auto* p = rec.find_parameter("POINT", kind); p && p->type == c3d::parameter_type::character)
-      for (auto& label : p->as_strings())
-        if (!label.empty()) out.insert(std::move(label));
+/// An event of the take on the timeline: the EVENT group's (frame 1 at 0 s) and the header
+/// table's (its times from the first frame stored), in the file's frame numbers.
+struct take_event {
+  long frame = 0;
+  std::string label, context, description, source;
+};
+
+std::vector<take_event> events_of_take(const c3d::recording& rec) {
+  std::vector<take_event> out;
+  const double rate = rec.points.rate();
+  for (const auto& e : c3d::events_of(rec))
+    out.push_back({c3d::frame_of_event(e.seconds, rate), e.label, e.context, e.description, "EVENT"});
+  for (const auto& e : rec.events)
+    out.push_back({rec.points.first_frame() + std::lround(double(e.time_seconds) * rate), e.label, "", "", "header"});
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
   return out;
 }
 
@@ -58,11 +65,14 @@ std::set<std::string> model_outputs(const c3d::recording& rec) {
 struct take {
   std::string file, label;
   c3d::recording rec;
-  std::vector<index_type> shown;    ///< clip marker indices drawn (model outputs left out)
+  std::vector<index_type> shown;    ///< clip point indices in the page: every point
   std::vector<std::string> names;   ///< their names
+  std::vector<index_type> hidden;   ///< into `shown`: model outputs and axis points, hidden until asked for
   std::set<marker_pair> links;      ///< into `shown`
+  std::size_t rule_links = 0, rigid_links = 0;
   std::vector<index_type> trail;    ///< into `shown`
-  std::size_t model_outputs = 0;
+  std::size_t model_outputs = 0, axis_points = 0;
+  std::vector<take_event> events;
   std::optional<bone_tracks> bones; ///< --skeleton
 };
 
@@ -72,23 +82,41 @@ take load_take(const std::string& file) {
   t.rec = load(file);
   const auto& c = t.rec.points;
   if (c.frames() == 0) throw usage_error("\"" + file + "\" has no frames");
-  const auto outputs = model_outputs(t.rec);
   for (index_type m = 0; m < c.markers(); ++m) {
-    const std::string& stored = std::size_t(m) < t.rec.labels.size() ? t.rec.labels[std::size_t(m)] : c.marker_name(m);
-    if (outputs.contains(stored)) {
-      ++t.model_outputs;
-      continue;
-    }
     t.shown.push_back(m);
     t.names.push_back(c.marker_name(m));
   }
   if (t.shown.empty()) throw usage_error("\"" + file + "\" has no markers to show");
-  t.links = markers::stick_figure_links(t.names);
+  // Hidden: the model's outputs (angles, forces, moments, powers: not positions) and its
+  // segment axis points (PELO, PELA, ...: positions of the model, not of the body).
+  std::vector<bool> hidden(t.names.size(), false);
+  for (std::size_t i = 0; i < t.names.size(); ++i)
+    if (!c.is_position(t.shown[i])) hidden[i] = true, ++t.model_outputs;
+  for (index_type i : markers::virtual_axis_points(t.names))
+    if (!hidden[std::size_t(i)]) hidden[std::size_t(i)] = true, ++t.axis_points;
+  // Links by name among the visible markers; those no rule names joined by rigid distances.
+  std::vector<index_type> visible;
+  std::vector<std::string> visible_names;
+  for (std::size_t i = 0; i < t.names.size(); ++i)
+    if (hidden[i]) t.hidden.push_back(static_cast<index_type>(i));
+    else visible.push_back(static_cast<index_type>(i)), visible_names.push_back(t.names[i]);
+  std::set<index_type> linked;
+  for (const auto& [a, b] : markers::stick_figure_links(visible_names)) {
+    const index_type i = visible[std::size_t(a)], j = visible[std::size_t(b)];
+    t.links.insert(std::minmax(i, j));
+    linked.insert(i), linked.insert(j);
+  }
+  t.rule_links = t.links.size();
+  std::vector<index_type> loose, anchors; // clip indices (shown is every point, in order)
+  for (index_type i : visible) (linked.contains(i) ? anchors : loose).push_back(t.shown[std::size_t(i)]);
+  for (const auto& pair : markers::rigid_links(c, loose, anchors)) t.links.insert(pair);
+  t.rigid_links = t.links.size() - t.rule_links;
   // Trails follow the hands; none when the take's guess of hands is refused (not hands).
   const auto hands = guess_hands(c);
   for (index_type m : hands.refused.empty() ? hands.markers : std::vector<index_type>{})
     if (auto it = std::find(t.shown.begin(), t.shown.end(), m); it != t.shown.end())
       t.trail.push_back(static_cast<index_type>(it - t.shown.begin()));
+  t.events = events_of_take(t.rec);
   return t;
 }
 
@@ -255,7 +283,12 @@ std::string data_json(const std::vector<take>& takes, const std::vector<part>& p
     out += std::string(i ? "," : "") + "{\"label\":" + dump(t.label) +
            ",\"first_frame\":" + std::to_string(t.rec.points.first_frame()) +
            ",\"frames\":" + std::to_string(t.rec.points.frames()) + ",\"names\":" + dump(t.names) +
-           ",\"links\":" + dump(links) + ",\"trail\":" + dump(t.trail) + ",\"positions\":" + positions_json(t);
+           ",\"links\":" + dump(links) + ",\"hidden\":" + dump(t.hidden) + ",\"trail\":" + dump(t.trail);
+    nlohmann::json events = nlohmann::json::array();
+    for (const auto& e : t.events)
+      events.push_back({{"frame", e.frame}, {"label", e.label}, {"context", e.context}, {"description", e.description},
+                        {"source", e.source}});
+    out += ",\"events\":" + dump(events) + ",\"positions\":" + positions_json(t);
     if (t.bones) {
       nlohmann::json bones = nlohmann::json::array();
       for (const auto& [a, b] : t.bones->bones) bones.push_back({a, b});
@@ -338,10 +371,14 @@ void write_view(const view_request& r, std::ostream& log) {
             << " Hz, vertical axis " << "xyz"[static_cast<int>(up.vertical)] << " (" << up.reason << ")\n";
   for (const auto& t : takes) {
     log << "  " << t.label << ": " << t.rec.points.frames() << " frames, " << t.names.size() << " markers, "
-              << t.links.size() << " links, trails on";
+              << t.links.size() << " links";
+    if (t.rigid_links) log << " (" << t.rigid_links << " of them from rigid distances)";
+    log << ", " << t.events.size() << (t.events.size() == 1 ? " event" : " events") << ", trails on";
     for (index_type m : t.trail) log << ' ' << t.names[std::size_t(m)];
-    if (t.model_outputs) log << " (" << t.model_outputs << " model outputs left out)";
+    if (t.trail.empty()) log << " nothing";
     log << '\n';
+    if (t.model_outputs || t.axis_points)
+      log << "    hidden until asked for: " << t.model_outputs << " model outputs, " << t.axis_points << " axis points\n";
     if (t.bones)
       log << "    skeleton " << t.bones->skeleton << " (" << t.bones->source << "): " << t.bones->joints.size() << " joints, "
           << t.bones->bones.size() << " bones, marker residual " << std::fixed << std::setprecision(1) << t.bones->median_rms_mm

@@ -162,7 +162,7 @@ if [ -d "$data" ]; then
     "'$gapless' info '$data/Walking_Hybrid_2.c3d' 2>&1 >/dev/null | grep -Eq 'repeated labels shown renamed: [^ ]+_2 \\('"
   check "plot of FunctionalLHip draws markers with data and says which" bash -c \
     "'$gapless' plot '$data/FunctionalLHip.c3d' -o '$work/hip.svg' 2>'$work/hip.err' >/dev/null &&
-     grep -q '(chosen: the markers with most valid frames; set --markers)' '$work/hip.err'"
+     grep -q '(chosen: the markers with most valid frames; LWRA, LWRB, RWRA, RWRB have no data; set --markers)' '$work/hip.err'"
   fails_with "compare of FunctionalLHip with itself names the option to set" 'with --speed-markers' \
     "$gapless" compare "$data/FunctionalLHip.c3d" "$data/FunctionalLHip.c3d"
 else

@@ -131,11 +131,59 @@ def thinned(root, marker, frames):
         ys = [y for _, y in points]
         assert abs(min(ys) - (top + pad)) < 0.02 and abs(max(ys) - (top + height - pad)) < 0.02, (min(ys), max(ys))
 
+def frame_axis(root, marker):
+    """Frame number of a page x, from the frame labels under the marker's z panel."""
+    ticks = [(float(t.get("x")), float(t.text)) for t in with_class(group(root, marker + " z"), "frame-label")]
+    assert len(ticks) >= 3, f"{len(ticks)} frame labels"
+    assert all(f == int(f) for _, f in ticks), ticks
+    (x0, f0), (x1, f1) = min(ticks), max(ticks)
+    return lambda x: f0 + (x - x0) * (f1 - f0) / (x1 - x0)
+
+def frames_span(root, marker, first, last):
+    """With --time frames: no seconds under the panels, and the first input's line runs from
+    frame `first` to frame `last` as the frame labels read."""
+    frame = frame_axis(root, marker)
+    for axis in "xyz":
+        panel = group(root, f"{marker} {axis}")
+        assert not [t for t in with_class(panel, "tick-label") if t.get("text-anchor") == "middle"], "seconds labels"
+        xs = [x for run in runs(trace(panel, 1)) for x, _ in run]
+        assert abs(frame(min(xs)) - int(first)) < 0.25 and abs(frame(max(xs)) - int(last)) < 0.25, (frame(min(xs)), frame(max(xs)))
+
+def both_axes(root, marker, first_frame, rate):
+    """With --time both: seconds and frame labels under the z panel, and every frame label
+    stands where the seconds say that frame is (frame = first + seconds x rate)."""
+    seconds = time_axis(root, marker)
+    labels = with_class(group(root, marker + " z"), "frame-label")
+    assert len(labels) >= 3
+    for t in labels:
+        want = int(first_frame) + seconds(float(t.get("x"))) * float(rate)
+        assert abs(float(t.text) - want) < 0.05, (t.text, want)
+
+def projections(root, marker, front, side, top):
+    """The paths' three projections are titled front, side and top with their axes, and share
+    one scale (mm per pixel, the same on both axes of each)."""
+    scales = []
+    for name, axes in (("front", front), ("side", side), ("top", top)):
+        g = group(root, f"{marker} {name} ({axes[0]}, {axes[1]})")
+        titles = [t.text for t in with_class(g, "projection-title")]
+        assert titles == [f"{name} ({axes[0]}, {axes[1]})"], titles
+        ticks = with_class(g, "tick-label")
+        h = sorted((float(t.get("x")), float(t.text)) for t in ticks if t.get("text-anchor") == "middle")
+        v = sorted((float(t.get("y")), float(t.text)) for t in ticks if t.get("text-anchor") == "end")
+        scales += [(h[-1][0] - h[0][0]) / (h[-1][1] - h[0][1]), (v[0][0] - v[-1][0]) / (v[-1][1] - v[0][1])]
+    assert max(scales) - min(scales) < 1e-3 * max(scales), scales
+
+def have_data(root):
+    """Every trace of every marker drawn has points."""
+    traces = with_class(root, "trace")
+    assert traces and all(runs(t) for t in traces), [title(g) for g in with_class(root, "panel") if not runs(trace(g, 1))]
+
 command, file, *args = sys.argv[1:]
 root = ET.parse(file).getroot()
 well_formed(root)
 checks = {"count": count, "no-bridge": no_bridge, "band-at": band_at, "span": span, "transitions": transitions,
-          "gap-bands": gap_bands, "marks-at": marks_at, "thinned": thinned}
+          "gap-bands": gap_bands, "marks-at": marks_at, "thinned": thinned, "frames-span": frames_span,
+          "both-axes": both_axes, "projections": projections, "have-data": have_data}
 if command != "well-formed":
     checks[command](root, *args)
 PY
@@ -210,6 +258,15 @@ inputs=(); for i in $(seq 16); do inputs+=("$work/raw.c3d"); done
 check "a long take is thinned to 4 vertices per pixel column, extremes kept" bash -c \
   "'$gapless' plot '$work/long.c3d' -o '$work/long.svg' >/dev/null && python3 '$svg' thinned '$work/long.svg' RHAND 9750"
 
+check "--time frames numbers the time axis in frames (--range 101:300: frames 101 to 300)" bash -c \
+  "'$gapless' plot '$work/raw.c3d' --range 101:300 --time frames -o '$work/frames.svg' >/dev/null &&
+   python3 '$svg' frames-span '$work/frames.svg' RHAND 101 300 && grep -q '>frame</text>' '$work/frames.svg'"
+check "--time both: seconds and frame numbers, each frame label where its time is" bash -c \
+  "'$gapless' plot '$work/raw.c3d' --range 101:300 --time both -o '$work/both-time.svg' >/dev/null &&
+   python3 '$svg' both-axes '$work/both-time.svg' RHAND 1 100 && python3 '$svg' span '$work/both-time.svg' RHAND 101 300 100"
+check "seconds alone by default: no frame labels" python3 "$svg" count "$work/range.svg" frame-label 0
+fails_with "--time takes seconds, frames or both" "--time" "$gapless" plot "$work/raw.c3d" --time minutes -o "$work/x.svg"
+
 # Paths.
 check "--kind paths: three projections per marker, one trace per projection and input" bash -c \
   "'$gapless' plot '$work/spliced.c3d' '$work/raw.c3d' --kind paths --markers RHAND,RIDX3 --annotations '$work/spliced.json' \
@@ -218,6 +275,8 @@ check "--kind paths: three projections per marker, one trace per projection and 
    python3 '$svg' count '$work/paths.svg' trace 12 && python3 '$svg' count '$work/paths.svg' start 12 &&
    python3 '$svg' count '$work/paths.svg' end 12 && python3 '$svg' count '$work/paths.svg' transition 1 'RHAND top (x, y)' &&
    python3 '$svg' count '$work/paths.svg' panel 0"
+check "--kind paths: titled front (x, z), side (y, z), top (x, y), one scale for all three" \
+  python3 "$svg" projections "$work/paths.svg" RHAND xz yz xy
 check "--kind paths: equal aspect (the same mm per pixel on both axes)" python3 -c "
 import xml.etree.ElementTree as ET
 NS = '{http://www.w3.org/2000/svg}'
@@ -272,6 +331,12 @@ if [ -d "$data" ]; then
      python3 '$svg' count '$work/sign.svg' panel 12 && python3 '$svg' count '$work/sign.svg' gap 0 &&
      '$gapless' plot '$data/M1_02_v2_gest1_sample0.c3d' --kind paths -o '$work/sign-paths.svg' >/dev/null &&
      python3 '$svg' count '$work/sign-paths.svg' projection 12"
+  check "a y-up take's paths: front (z, y), side (x, y), top (z, x)" bash -c \
+    "'$gapless' plot '$data/test1.c3d' --kind paths --markers RFIN -o '$work/yup.svg' | grep -q 'vertical axis y' &&
+     python3 '$svg' projections '$work/yup.svg' RFIN zy xy zx"
+  check "default markers have data: FunctionalLHip's empty wrist markers are passed over, and said so" bash -c \
+    "'$gapless' plot '$data/FunctionalLHip.c3d' -o '$work/hip.svg' 2>'$work/hip.err' >/dev/null &&
+     grep -q 'have no data' '$work/hip.err' && python3 '$svg' have-data '$work/hip.svg'"
   check "real take with many gaps: one band per gap of the marker drawn" bash -c \
     "'$gapless' info --json '$data/kinematics_basket_sprint.c3d' >'$work/sprint.json' &&
      '$gapless' plot '$data/kinematics_basket_sprint.c3d' -o '$work/sprint.svg' >/dev/null &&

@@ -23,6 +23,64 @@ while (at := b.find(b"RATE", at + 1)) > 0:
 open(sys.argv[2], "wb").write(b)
 PY
 
+# Reads a page's data block back: python3 "$work/page.py" COMMAND PAGE ARGS... exits non-zero with the reason.
+cat >"$work/page.py" <<'PY'
+import json, math, re, sys
+
+def take(page, n=0):
+    text = open(page).read()
+    return json.loads(re.search(r'id="gapless-data">(.*?)</script>', text, re.S).group(1))["takes"][n]
+
+def events(page, info):
+    """The take's events are the file's (gapless info), at the same frames, in order."""
+    got = [(e["frame"], e["label"], e["context"], e["source"]) for e in take(page)["events"]]
+    want = [(e["frame"], e["label"], e["context"], e["source"]) for e in json.load(open(info))["events"]]
+    assert got == want and got, (got, want)
+    if "sentence" in page:
+        assert {"cat", "Transition start", "Transition end"} <= {e[1] for e in got}, got
+
+def variation(t, a, b):
+    """Standard deviation over mean of the distance of markers a and b over the frames both are seen."""
+    n, p, d = len(t["names"]), t["positions"], []
+    for f in range(t["frames"]):
+        x, y = p[3 * (f * n + a):3 * (f * n + a) + 3], p[3 * (f * n + b):3 * (f * n + b) + 3]
+        if None not in x and None not in y: d.append(math.dist(x, y))
+    mean = sum(d) / len(d)
+    return math.sqrt(max(0, sum(v * v for v in d) / len(d) - mean * mean)) / mean
+
+def rigid(page, tolerance, at_least):
+    """Every link joins a rigid pair (its distance varies less than `tolerance` of its mean), and
+    there are at least `at_least` of them."""
+    t = take(page)
+    assert len(t["links"]) >= int(at_least), f"{len(t['links'])} links"
+    for a, b in t["links"]:
+        v = variation(t, a, b)
+        assert v <= float(tolerance), (t["names"][a], t["names"][b], v)
+
+PIG = ["LFHD", "RFHD", "LBHD", "RBHD", "C7", "T10", "CLAV", "STRN", "RBAK", "LSHO", "LELB", "LWRA", "LWRB", "LFIN",
+       "RSHO", "RELB", "RWRA", "RWRB", "RFIN", "LASI", "RASI", "LPSI", "RPSI", "LTHI", "LKNE", "LTIB", "LANK",
+       "LHEE", "LTOE", "RTHI", "RKNE", "RTIB", "RANK", "RHEE", "RTOE"]
+
+def pig(page, info):
+    """Every Plug-in-Gait marker is linked; T10 and STRN to the pelvis; the model outputs
+    (gapless info's roles) and the axis points (PELO, PELA, PELL, PELP, ...) hidden, and no
+    link touches a hidden point."""
+    t = take(page)
+    names, hidden = t["names"], set(t["hidden"])
+    ends = {names[m] for l in t["links"] for m in l}
+    assert set(PIG) <= ends, sorted(set(PIG) - ends)
+    links = {tuple(sorted((names[a], names[b]))) for a, b in t["links"]}
+    for pair in [("LPSI", "T10"), ("RPSI", "T10"), ("LASI", "STRN"), ("RASI", "STRN")]:
+        assert pair in links, pair
+    roles = {m["name"]: m["role"] for m in json.load(open(info))["gap_report"]}
+    outputs = {i for i, n in enumerate(names) if roles[n] != "marker"}
+    axis = {i for i, n in enumerate(names) if len(n) >= 3 and all(n[:-1] + s in names for s in "OALP") and n[-1] in "OALP"}
+    assert hidden == outputs | axis and len(outputs) == 80 and len(axis) == 76, (len(hidden), len(outputs), len(axis))
+    assert not any(a in hidden or b in hidden for a, b in t["links"])
+
+globals()[sys.argv[1]](*sys.argv[2:])
+PY
+
 # --- the command line --------------------------------------------------------------------
 check "view writes one page" bash -c "'$gapless' view '$work/raw.c3d' -o '$work/one.html' | grep -q '^wrote .*one.html'"
 check "view writes a page of two takes with annotations and extra links" bash -c \
@@ -97,6 +155,40 @@ for f in range(frames):
     checked += 1
 assert checked > frames / 2, checked
 PY"
+# A spliced synthetic sentence: gapless splice writes "cat", "Transition start" and "Transition end" events.
+"$gapless" splice "$work/synth/cat.c3d" "$work/synth/black.c3d" -o "$work/sentence.c3d" --annotations "$work/sentence.json" >/dev/null &&
+  "$gapless" info --json "$work/sentence.c3d" >"$work/sentence.info.json" ||
+  { echo "splicing the synthetic sentence failed"; failed=$((failed + 1)); }
+check "the page carries every event of the take (EVENT group and header) at its frame" bash -c \
+  "'$gapless' view '$work/sentence.c3d' --annotations '$work/sentence.json' -o '$work/sentence.html' | grep -Eq ', [1-9][0-9]* events' &&
+   python3 '$work/page.py' events '$work/sentence.html' '$work/sentence.info.json'"
+# The signer's markers renamed M01 ... M41 (POINT:LABELS patched): a set no rule knows.
+python3 - "$work/synth/cat.truth.c3d" "$work/anonymous.c3d" <<'PY' || { echo "renaming the markers failed"; failed=$((failed + 1)); }
+import sys
+b = bytearray(open(sys.argv[1], "rb").read())
+at = b.find(b"LABELS")
+while at > 0 and not (b[at - 2] == 6 and b[at + 8] == 0xFF and b[at + 9] == 2 and b[at + 11] == 41):
+    at = b.find(b"LABELS", at + 1)
+assert at > 0, "no POINT:LABELS of 41 names"
+size = b[at + 10]
+for i in range(41):
+    b[at + 12 + i * size:at + 12 + (i + 1) * size] = ("M%02d" % (i + 1)).ljust(size).encode()
+open(sys.argv[2], "wb").write(b)
+PY
+check "an unknown marker set is joined by its rigid pairs, and by nothing else" bash -c \
+  "'$gapless' view '$work/anonymous.c3d' -o '$work/anonymous.html' | grep -Eq ' [1-9][0-9]* links \(([0-9]+) of them from rigid distances\)' &&
+   python3 '$work/page.py' rigid '$work/anonymous.html' 0.06 25"
+if [ -d "$data" ] && [ -f "$data/PiG_Motion-FlatFoot-Full.c3d" ] && [ -f "$data/golfswing.c3d" ]; then
+  "$gapless" info --json "$data/PiG_Motion-FlatFoot-Full.c3d" >"$work/pig.info.json"
+  check "Plug-in-Gait: every marker linked, the trunk to the pelvis, model outputs and axis points hidden" bash -c \
+    "'$gapless' view '$data/PiG_Motion-FlatFoot-Full.c3d' -o '$work/pig.html' | grep -q 'hidden until asked for: 80 model outputs, 76 axis points' &&
+     python3 '$work/page.py' pig '$work/pig.html' '$work/pig.info.json' &&
+     python3 '$work/page.py' events '$work/pig.html' '$work/pig.info.json'"
+  check "a real take of an unknown set (golfswing.c3d) is joined by its rigid pairs" bash -c \
+    "'$gapless' view '$data/golfswing.c3d' -o '$work/unknown.html' >/dev/null && python3 '$work/page.py' rigid '$work/unknown.html' 0.06 10"
+else
+  echo "SKIPPED: the Plug-in-Gait and unknown-set checks (PiG_Motion-FlatFoot-Full.c3d or golfswing.c3d absent)"
+fi
 fails_with "--skeleton with a template the take does not fit names its missing markers" "the take has no marker" \
   "$gapless" view "$work/raw.c3d" --skeleton plug-in-gait -o "$work/x.html"
 fails_with "two takes at different rates name both" "raw.c3d is at 100 Hz and .*fast.c3d at 120 Hz" \
@@ -141,6 +233,11 @@ cat >"$work/wrapper.html" <<'HTML'
 <pre id="results">running</pre>
 <iframe id="one" src="one.html" width="800" height="500"></iframe>
 <iframe id="two" src="two.html" width="1100" height="500"></iframe>
+<iframe id="sentence" src="sentence.html" width="800" height="500"></iframe>
+<iframe id="anonymous" src="anonymous.html" width="800" height="500"></iframe>
+<iframe id="pig" src="pig.html" width="800" height="500"></iframe>
+<iframe id="real" src="real.html" width="800" height="500"></iframe>
+<script src="expected.js"></script>
 <script>
 "use strict";
 const lines = [];
@@ -178,7 +275,8 @@ async function played(doc, player, speed, ms) { // frames advanced in `ms` of (v
 }
 async function run() {
   const one = document.getElementById("one"), two = document.getElementById("two");
-  await Promise.all([loaded(one), loaded(two)]);
+  const others = ["sentence", "anonymous"].concat(expected.data ? ["pig", "real"] : []).map((id) => document.getElementById(id));
+  await Promise.all([loaded(one), loaded(two), ...others.map(loaded)]);
   const doc = one.contentDocument, p = one.contentWindow.gaplessPlayer;
   check("the player starts", !!p && p.frames === 600 && p.firstFrame === 1 && p.rate === 100, p && p.frames);
   const canvas = doc.querySelector("canvas");
@@ -243,8 +341,140 @@ async function run() {
   check("the shorter take holds its last frame", /frame 1000\b/.test(captions[0]) && /frame 600 .*held/.test(captions[1]) &&
         doc2.getElementById("part").textContent === "sign 2", captions.join(" | "));
 
+  // (g): the camera frames the subject, follows it, pans and zooms.
+  const dataOf = (d) => JSON.parse(d.getElementById("gapless-data").textContent);
+  // The box of a take's shown markers (not the hidden ones) over row r, or every row, in the recording's axes.
+  function boxOf(t, r) {
+    const n = t.names.length, hidden = new Set(t.hidden), lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    for (let f = r === undefined ? 0 : r; f <= (r === undefined ? t.frames - 1 : r); ++f)
+      for (let m = 0; m < n; ++m) {
+        const i = 3 * (f * n + m);
+        if (hidden.has(m) || t.positions[i] === null) continue;
+        for (let a = 0; a < 3; ++a) { lo[a] = Math.min(lo[a], t.positions[i + a]); hi[a] = Math.max(hi[a], t.positions[i + a]); }
+      }
+    return { lo, hi };
+  }
+  const inside = (q, box) => [0, 1, 2].every((a) => q[a] >= box.lo[a] && q[a] <= box.hi[a]);
+  const show = (q) => "(" + q.map((v) => v.toFixed(0)).join(", ") + ")";
+  const showBox = (b) => show(b.lo) + " to " + show(b.hi);
+  const key = (d, k, shift) => d.dispatchEvent(new d.defaultView.KeyboardEvent("keydown", { key: k, shiftKey: !!shift, bubbles: true }));
+  const pointer = (c, type, x, y, extra) => c.dispatchEvent(new c.ownerDocument.defaultView.PointerEvent(type,
+    Object.assign({ clientX: x, clientY: y, pointerId: 1, bubbles: true }, extra || {})));
+  {
+    p.pause(); p.reset(); p.setFrame(301);
+    const take = dataOf(doc).takes[0], c = p.camera(0), box = boxOf(take);
+    check("the camera turns about the subject's box", inside(c.target, box) && !c.follow && Math.hypot(...c.target) > 100,
+          show(c.target) + " in " + showBox(box));
+    const before = image(canvas), t0 = c.target;
+    pointer(canvas, "pointerdown", 200, 200, { shiftKey: true });
+    pointer(canvas, "pointermove", 260, 230, { shiftKey: true });
+    pointer(canvas, "pointerup", 260, 230, { shiftKey: true });
+    const t1 = p.camera(0).target, moved = Math.hypot(t1[0] - t0[0], t1[1] - t0[1], t1[2] - t0[2]);
+    check("shift-drag pans (the target moves, the frame stays)", moved > 10 && changed(before, image(canvas)) > 50 && p.frame() === 301,
+          show(t0) + " -> " + show(t1));
+    pointer(canvas, "pointerdown", 200, 200, { button: 2, buttons: 2 });
+    pointer(canvas, "pointermove", 200, 260, { button: 2, buttons: 2 });
+    pointer(canvas, "pointerup", 200, 260, { button: 2 });
+    const t2 = p.camera(0).target;
+    key(doc, "ArrowLeft", true);
+    const t3 = p.camera(0).target;
+    check("right-drag and shift + arrow pan", Math.hypot(t2[0] - t1[0], t2[1] - t1[1], t2[2] - t1[2]) > 10 &&
+          Math.hypot(t3[0] - t2[0], t3[1] - t2[1], t3[2] - t2[2]) > 10 && p.frame() === 301, show(t1) + " -> " + show(t2) + " -> " + show(t3));
+    key(doc, "+");
+    const zoomed = p.camera(0).zoom;
+    key(doc, "0");
+    const back = p.camera(0);
+    check("+ zooms and 0 resets the view", zoomed > 1.2 && back.zoom === 1 && show(back.target) === show(t0), zoomed + ", " + show(back.target));
+
+    // (h): the marker under the pointer is named; the names toggle names every marker.
+    // The marker farthest on screen from the others, so that the pointer is nearest to it.
+    const names = dataOf(doc).takes[0].names.filter((n) => p.screenOf(0, n));
+    const apart = (n) => Math.min(...names.filter((m) => m !== n).map((m) => Math.hypot(p.screenOf(0, m).x - p.screenOf(0, n).x,
+                                                                                        p.screenOf(0, m).y - p.screenOf(0, n).y)));
+    const lone = names.reduce((a, b) => (apart(b) > apart(a) ? b : a));
+    const at = p.screenOf(0, lone), rect = canvas.getBoundingClientRect(), label = doc.querySelector(".marker-label");
+    pointer(canvas, "pointermove", rect.left + at.x + 3, rect.top + at.y - 2);
+    check("hovering a marker shows its name", apart(lone) > 8 && !label.hidden && label.textContent === lone,
+          lone + ": " + (label.hidden ? "hidden " : "") + label.textContent);
+    pointer(canvas, "pointermove", rect.left + 2, rect.top + 2);
+    check("the name goes when the pointer leaves the marker", label.hidden, label.textContent);
+    const unnamed = image(canvas);
+    doc.getElementById("labels").click();
+    const named = p.drawn(0);
+    check("the names checkbox names every marker drawn", named.names === named.markers && named.markers > 5 && changed(unnamed, image(canvas)) > 100,
+          named.names + " names, " + named.markers + " markers");
+    doc.getElementById("labels").click();
+
+    // (i): the floor grid and the recording's axes, x red, y green, z blue.
+    const scene = p.scene(0), axisPixels = ["#d62728", "#2ca02c", "#1f77b4"].map((hex) => {
+      const d = image(canvas), rgb = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - rgb[0]) + Math.abs(d[i + 1] - rgb[1]) + Math.abs(d[i + 2] - rgb[2]) < 12) ++n;
+      return n;
+    });
+    check("a floor grid and three coloured axes are drawn", scene.grid >= 4 && axisPixels.every((n) => n > 10) &&
+          scene.axes.map((a) => a.axis).join("") === "xyz" && scene.up === "z", scene.grid + " grid lines, axis pixels " + axisPixels.join(", "));
+    const gridded = image(canvas);
+    doc.getElementById("grid").click();
+    check("the floor checkbox hides the grid", p.drawn(0).grid === 0 && changed(gridded, image(canvas)) > 100, p.drawn(0).grid + " grid lines");
+    doc.getElementById("grid").click();
+    check("no model-output toggle for a take without model outputs", doc.getElementById("hidden-control").hidden, "");
+  }
+
+  // (j): events on the timeline, a tick for each, labelled; a click goes to the event's frame.
+  {
+    const f = document.getElementById("sentence"), d = f.contentDocument, q = f.contentWindow.gaplessPlayer;
+    const ticks = [...d.querySelectorAll("#events .event")], names = ticks.map((e) => e.textContent);
+    check("the spliced sentence's events are ticks on the timeline", ticks.length === expected.sentenceEvents &&
+          ["cat", "Transition start", "Transition end"].every((n) => names.some((m) => m.endsWith(n))), ticks.length + ": " + names.join(", "));
+    const start = ticks.find((e) => e.textContent.endsWith("Transition start"));
+    start.click();
+    check("clicking an event goes to its frame", q.frame() === Number(start.dataset.frame), q.frame() + " vs " + start.dataset.frame);
+  }
+
+  // (k): links inferred from rigid distances draw an unknown set.
+  {
+    const f = document.getElementById("anonymous"), q = f.contentWindow.gaplessPlayer;
+    q.setFrame(q.firstFrame + 50);
+    check("an unknown set is drawn with its rigid links", q.links(0) >= 25 && q.drawn(0).links === q.links(0),
+          q.drawn(0).links + " of " + q.links(0) + " links drawn");
+  }
+
+  // (l): a walking Plug-in-Gait take: followed, every marker linked, model outputs hidden until asked for.
+  if (expected.data) {
+    const f = document.getElementById("pig"), d = f.contentDocument, q = f.contentWindow.gaplessPlayer, take = dataOf(d).takes[0];
+    const rows = [0, Math.floor(take.frames / 2), take.frames - 1], where = [];
+    const followed = q.camera(0).follow && rows.every((r) => {
+      q.setFrame(q.firstFrame + r);
+      const t = q.camera(0).target, box = boxOf(take, r);
+      where.push(show(t) + " in " + showBox(box));
+      return inside(t, box);
+    });
+    check("a walking subject is followed: the target is inside the subject's box in every frame", followed, where.join("; "));
+    q.setFollow(false);
+    q.setFrame(q.firstFrame);
+    const still = q.camera(0).target;
+    q.setFrame(q.firstFrame + take.frames - 1);
+    check("without follow the camera stays", show(q.camera(0).target) === show(still), show(still));
+    q.setFollow(true);
+    const drawn = q.drawn(0), shown = take.names.length - take.hidden.length;
+    check("the Plug-in-Gait figure is linked and hides its model outputs and axis points",
+          q.hiddenCount(0) === 156 && drawn.markers <= shown && drawn.links >= 40, drawn.markers + " markers, " + drawn.links + " links, " +
+          q.hiddenCount(0) + " hidden");
+    d.getElementById("hidden").click();
+    check("the model-outputs checkbox shows them", q.drawn(0).markers > drawn.markers && !d.getElementById("hidden-control").hidden,
+          drawn.markers + " -> " + q.drawn(0).markers);
+    d.getElementById("hidden").click();
+    const ticks = d.querySelectorAll("#events .event");
+    check("the take's events are ticks on the timeline", ticks.length === expected.pigEvents && /Foot Strike/.test(ticks[0].textContent),
+          ticks.length + " ticks, " + expected.pigEvents + " events");
+    const r = document.getElementById("real").contentWindow.gaplessPlayer.scene(0);
+    check("a y-up take's floor and axes are y-up", r.up === "y" && r.axes.map((a) => a.axis).join("") === "zxy" && r.grid >= 4,
+          r.up + ", " + r.axes.map((a) => a.axis).join(""));
+  }
+
   // (f): nothing was fetched.
-  const fetched = [one, two].flatMap((f) => f.contentWindow.performance.getEntriesByType("resource").map((e) => e.name));
+  const fetched = [one, two, ...others].flatMap((f) => f.contentWindow.performance.getEntriesByType("resource").map((e) => e.name));
   check("the pages make no requests", fetched.length === 0, fetched.join(" ") || "none");
   const csp = doc.querySelector('meta[http-equiv="Content-Security-Policy"]');
   check("the page forbids requests", !!csp && /default-src 'none'/.test(csp.content), csp && csp.content);
@@ -254,6 +484,15 @@ run().catch((e) => check("the test ran", false, String(e && e.stack || e)))
 </script>
 </body></html>
 HTML
+
+# What the pages must show, from gapless info.
+python3 - "$work" "$([ -f "$work/pig.html" ] && [ -f "$work/real.html" ] && echo 1 || echo 0)" <<'PY'
+import json, os, sys
+work, data = sys.argv[1], sys.argv[2] == "1"
+count = lambda f: len(json.load(open(os.path.join(work, f)))["events"]) if data or "sentence" in f else 0
+open(os.path.join(work, "expected.js"), "w").write("window.expected = " + json.dumps(
+    {"data": data, "sentenceEvents": count("sentence.info.json"), "pigEvents": count("pig.info.json")}) + ";\n")
+PY
 
 started=$(date +%s)
 timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --allow-file-access-from-files \

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the sign workflow's editing commands: frame ranges (IN.c3d@FIRST:LAST) on
-# every command that reads a take, `gapless trim`, `info --gaps`, `fill --dry-run`, and the
+# every command that reads a take, `gapless trim`, `gapless edit`, `segment --all` and
+# `gapless split` (several signs per take), `info --gaps`, `fill --dry-run`, and the
 # C3D events that splice writes (read back by tests/cli/c3d_events.py, a reader written apart
 # from the tool's).
 # Usage: workflow_test.sh GAPLESS GAPLESS_DEMO_CLIP C3D_DATA_DIR
@@ -48,6 +49,75 @@ check "trim --sign keeps segment's sign and the context asked for" bash -c \
 fails_with "trim says what to keep" "say what to keep" "$gapless" trim "$s/cat.c3d" "$work/x.c3d"
 fails_with "trim: --range and --sign together are refused" "excludes" "$gapless" trim --sign --range 1:10 "$s/cat.c3d" "$work/x.c3d"
 check "trim writes nothing when it refuses" bash -c "[ ! -e '$work/x.c3d' ]"
+
+# --- several signs per take: segment --all, split ---------------------------------------
+# Two isolated takes joined whole (rest, sign, rest, rest, sign, rest): each sign where segment
+# finds it in its own take; a natural sentence: every cut within 3 frames of the truth.
+check "segment --all finds both signs of two takes joined whole, each where segment finds it alone" bash -c \
+  "'$gapless' splice --no-trim --no-align --frames 0 '$s/cat.c3d' '$s/black.c3d' -o '$work/joined.c3d' >/dev/null &&
+   n=\$('$gapless' info --json '$s/cat.c3d' | $py -c 'import json,sys; print(json.load(sys.stdin)[\"frames\"])') &&
+   '$gapless' segment --json '$s/cat.c3d' > '$work/a.json' && '$gapless' segment --json '$s/black.c3d' > '$work/b.json' &&
+   '$gapless' segment --all --json '$work/joined.c3d' | $py -c \"import json,sys
+d=json.load(sys.stdin)['signs']; a=json.load(open('$work/a.json')); b=json.load(open('$work/b.json'))
+want=[(a['first_frame'], a['last_frame']), (b['first_frame']+\$n, b['last_frame']+\$n)]
+got=[(x['first_frame'], x['last_frame']) for x in d]
+assert len(got)==2 and all(abs(g[0]-w[0])<=3 and abs(g[1]-w[1])<=3 for g, w in zip(got, want)), (got, want)
+assert all(x['confidence']==1 for x in d), d\""
+check "segment --all cuts a natural sentence (table-wooden) at its transition, within 3 frames of the truth" bash -c \
+  "'$gapless' segment --all --json '$s/table-wooden.truth.c3d' | $py -c \"import json,sys
+d=json.load(sys.stdin)['signs']; t=[p for p in json.load(open('$s/table-wooden.truth.json'))['parts'] if p['what']!='transition']
+assert len(d)==2, d
+assert abs(d[0]['last_frame']-t[0]['last_frame'])<=3 and abs(d[1]['first_frame']-t[1]['first_frame'])<=3, (d, t)
+assert 0 < d[0]['confidence'] < 1, d\""
+check "segment --all --events writes a copy with Sign start / Sign end events, read back independently" bash -c \
+  "'$gapless' segment --all '$work/joined.c3d' --events '$work/joined.signs.c3d' | grep -q '^wrote .*joined.signs.c3d: a copy of the take with 4 sign events' &&
+   $py '$events_py' '$work/joined.signs.c3d' | $py -c \"import json,sys
+e=[x for x in json.load(sys.stdin)['events'] if x['label'].startswith('Sign ')]
+d=json.load(open('$work/a.json'))
+assert [x['label'] for x in e]==['Sign start','Sign end']*2, e
+assert abs(e[0]['frame']-d['first_frame'])<=3, (e, d)\" &&
+   '$gapless' info '$work/joined.signs.c3d' | grep -q 'Sign start  — sign 1 of 2 (gapless segment, confidence 1)'"
+check "split writes one take per sign, each the sign and its context, frame numbers kept" bash -c \
+  "'$gapless' split '$work/joined.c3d' -o '$work/signs' --context 10 > '$work/split.txt' &&
+   [ \$(ls '$work/signs' | wc -l) -eq 2 ] && [ -f '$work/signs/joined.01.c3d' ] && [ -f '$work/signs/joined.02.c3d' ] &&
+   read -r a b < <('$gapless' segment --all --json '$work/joined.c3d' | $py -c 'import json,sys; x=json.load(sys.stdin)[\"signs\"][1]; print(x[\"first_frame\"], x[\"last_frame\"])') &&
+   '$gapless' info --json '$work/signs/joined.02.c3d' | $py -c \"import json,sys; d=json.load(sys.stdin); assert (d['first_frame'], d['frames'])==(\$a-10, \$b-\$a+21), d\""
+fails_with "segment --all with the space rule is refused" "--all cuts every sign with the speed rule" \
+  "$gapless" segment --all --rule space "$s/cat.c3d"
+fails_with "--min-confidence without --all is refused" "--min-confidence goes with --all" \
+  "$gapless" segment --min-confidence 0.5 "$s/cat.c3d"
+if [ -d "$data" ]; then
+  check "segment --all on the real sign-language take finds its one sign, where segment does" bash -c \
+    "'$gapless' segment --json '$data/M1_02_v2_gest1_sample0.c3d' > '$work/m1.json' &&
+     '$gapless' segment --all --json '$data/M1_02_v2_gest1_sample0.c3d' | $py -c \"import json,sys
+d=json.load(sys.stdin)['signs']; m=json.load(open('$work/m1.json'))
+assert [(x['first_frame'], x['last_frame']) for x in d]==[(m['first_frame'], m['last_frame'])], (d, m)\""
+fi
+
+# --- edit ------------------------------------------------------------------------------
+check "edit --merge fills A's gaps from B (drops B), --drop and --rename, and says so" bash -c \
+  "'$gapless' info --gaps --json '$s/cat-black.c3d' > '$work/cb.gaps.json' &&
+   read -r a b both < <($py -c 'import json
+g=json.load(open(\"$work/cb.gaps.json\"))[\"gaps\"]
+f=lambda m: {r for x in g if x[\"marker\"]==m for r in range(x[\"first_frame\"], x[\"last_frame\"]+1)}
+a, b = f(\"RTHM2\"), f(\"RTHM1\"); print(len(a), len(b), len(a & b))') && [ \$a -gt 0 ] &&
+   '$gapless' edit '$s/cat-black.c3d' '$work/e.c3d' --merge RTHM2+RTHM1=RTHUMB --drop BHD --rename JAW=CHIN > '$work/e.txt' &&
+   grep -q \"^merged RTHM1 into RTHM2: \$((a - both)) frames filled from it\" '$work/e.txt' &&
+   grep -q '^dropped 2 points: BHD, RTHM1$' '$work/e.txt' && grep -q '^renamed JAW to CHIN$' '$work/e.txt' &&
+   '$gapless' info --json '$work/e.c3d' | $py -c \"import json,sys
+d=json.load(sys.stdin); m={x['name']: x for x in d['gap_report']}
+assert d['points']==39 and 'BHD' not in m and 'RTHM1' not in m and 'JAW' not in m, sorted(m)
+assert m['RTHUMB']['missing_frames']==\$both and m['CHIN']['missing_frames']==0, (m['RTHUMB'], m['CHIN'])\""
+check "edit --keep keeps only the points named" bash -c \
+  "'$gapless' edit '$s/cat-black.c3d' '$work/k.c3d' --keep RHAND,LHAND >/dev/null &&
+   '$gapless' info --json '$work/k.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); assert [m[\"name\"] for m in d[\"gap_report\"]]==[\"RHAND\", \"LHAND\"], d'"
+fails_with "edit refuses a rename onto a name that stays" "two points would be named LFHD" \
+  "$gapless" edit "$s/cat-black.c3d" "$work/x.c3d" --rename JAW=LFHD
+fails_with "edit refuses a merge that is not A+B" 'is not A+B or A+B=NEW' "$gapless" edit "$s/cat-black.c3d" "$work/x.c3d" --merge JAW
+fails_with "edit names the nearest markers of an unknown one" "no marker NOPE in .*nearest: " \
+  "$gapless" edit "$s/cat-black.c3d" "$work/x.c3d" --drop NOPE
+fails_with "edit says what to edit" "say what to edit" "$gapless" edit "$s/cat-black.c3d" "$work/x.c3d"
+check "edit writes nothing when it refuses" bash -c "[ ! -e '$work/x.c3d' ]"
 
 # --- info --gaps, fill --dry-run ---------------------------------------------------------
 check "info --gaps lists every gap with its frames; their sum is the missing total" bash -c \

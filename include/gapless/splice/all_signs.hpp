@@ -234,19 +234,31 @@ all_signs find_all_signs(const clip<Real>& take, const all_signs_options& o = {}
                                                    : find_sign_boundaries(take.sub_clip(from, to), o.rule, stretch_options);
     if (b.rule == "none") continue;
     const index_type begin = from + b.begin, end = from + b.end;
+    // Between rests, a movement that does not lift the hands (an adjustment at rest, the jump
+    // where two takes were joined) or is shorter than a sign is no sign; a take without rests
+    // is one stretch, cut as find_sign_boundaries cuts it.
+    if (cuts.size() > 2 && (b.peak_lift_mm < o.boundaries.min_lift_mm || end - begin < std::max<index_type>(min_sign, 1))) {
+      out.notes.push_back("movement " + detail::frame_text(take.frame_number(begin)) + " to " +
+                          detail::frame_text(take.frame_number(end - 1)) + " is no sign: the hands rise " +
+                          detail::fixed(b.peak_lift_mm) + " mm above rest (a sign lifts them " +
+                          detail::fixed(o.boundaries.min_lift_mm) + " mm or more) for " + std::to_string(end - begin) + " frames");
+      continue;
+    }
     out.notes.push_back("signing: " + detail::frame_text(take.frame_number(begin)) + " to " +
                         detail::frame_text(take.frame_number(end - 1)) + " (" + b.rule + ", peak " +
                         detail::fixed(b.peak_speed_mm_s) + " mm/s)");
-    const auto v = detail::prominent_valleys(s, begin, end - 1, o.valley_prominence * b.peak_speed_mm_s);
-    // Transitions: movement i (valleys i to i + 1), clearest first.
+    // Transitions, clearest first: a movement between two valleys of the hands' speed that is
+    // `transition_contrast` times as fast as the movements either side.
     struct transition {
-      std::size_t movement;
-      double confidence;
+      index_type last = 0, next = 0; ///< the valleys: the sign before ends at `last`, the next begins at `next`
+      double peak = 0, around = 0, confidence = 0;
     };
     std::vector<transition> candidates;
+    const auto v = detail::prominent_valleys(s, begin, end - 1, o.valley_prominence * b.peak_speed_mm_s);
     for (std::size_t i = 1; i + 1 < v.peaks.size(); ++i) {
       const double around = std::max(v.peaks[i - 1], v.peaks[i + 1]);
-      if (v.peaks[i] > 0 && v.peaks[i] >= o.transition_contrast * around) candidates.push_back({i, 1 - around / v.peaks[i]});
+      if (v.peaks[i] > 0 && v.peaks[i] >= o.transition_contrast * around)
+        candidates.push_back({v.valleys[i], v.valleys[i + 1], v.peaks[i], around, 1 - around / v.peaks[i]});
     }
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const transition& a, const transition& c) { return a.confidence > c.confidence; });
@@ -255,22 +267,22 @@ all_signs find_all_signs(const clip<Real>& take, const all_signs_options& o = {}
       // The signs either side of `t` among those taken so far must stay long enough.
       index_type before = begin, after = end;
       for (const transition& u : taken) {
-        if (u.movement < t.movement) before = std::max(before, v.valleys[u.movement + 1]);
-        else after = std::min(after, v.valleys[u.movement] + 1);
+        if (u.last < t.last) before = std::max(before, u.next);
+        else after = std::min(after, u.last + 1);
       }
-      if (v.valleys[t.movement] + 1 - before >= std::max<index_type>(min_sign, 1) &&
-          after - v.valleys[t.movement + 1] >= std::max<index_type>(min_sign, 1))
+      if (t.last + 1 - before >= std::max<index_type>(min_sign, 1) &&
+          after - t.next >= std::max<index_type>(min_sign, 1))
         taken.push_back(t);
     }
-    std::sort(taken.begin(), taken.end(), [](const transition& a, const transition& c) { return a.movement < c.movement; });
+    std::sort(taken.begin(), taken.end(), [](const transition& a, const transition& c) { return a.last < c.last; });
     const std::string start_why = k == 0 ? "the speed minimum ending the lift" : "the speed minimum ending the lift after the rest";
     found_sign sign{begin, 0, 1.0, {"begins at " + detail::frame_text(take.frame_number(begin)) + ": " + start_why}};
     for (const transition& t : taken) {
-      const index_type last = v.valleys[t.movement], next = v.valleys[t.movement + 1];
+      const index_type last = t.last, next = t.next;
       const std::string why = "the transition " + detail::frame_text(take.frame_number(last)) + " to " +
-                              detail::frame_text(take.frame_number(next)) + " (peak " + detail::fixed(v.peaks[t.movement]) +
-                              " mm/s, " + detail::fixed(v.peaks[t.movement] / std::max(v.peaks[t.movement - 1], v.peaks[t.movement + 1]), 2) +
-                              " times the movements either side; confidence " + detail::fixed(t.confidence, 2) + ")";
+                              detail::frame_text(take.frame_number(next)) + " (peak " + detail::fixed(t.peak) + " mm/s, " +
+                              detail::fixed(t.peak / t.around, 2) + " times the movements either side; confidence " +
+                              detail::fixed(t.confidence, 2) + ")";
       sign.end = last + 1;
       sign.confidence = std::min(sign.confidence, t.confidence);
       sign.notes.push_back("ends at " + detail::frame_text(take.frame_number(last)) + ": " + why);
