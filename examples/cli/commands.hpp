@@ -48,6 +48,14 @@ struct trim_args {
 };
 void run_trim(const trim_args& o);
 
+struct resample_args {
+  std::string in, out;
+  double rate = 0;                ///< --rate: the new frame rate (Hz)
+  std::optional<double> cutoff;   ///< --cutoff: the anti-aliasing low-pass going down (default 0.4 × the new rate)
+  index_type max_gap = 200;       ///< gaps bridged by the spline, as gapless fill --max-gap
+};
+void run_resample(const resample_args& o);
+
 struct edit_args {
   std::string in, out;
   std::string merge, drop, keep, rename; ///< comma-separated: A+B[=C], names, names, OLD=NEW

@@ -123,6 +123,25 @@ void add_trim(CLI::App& app) {
   sub->callback([o] { run_trim(*o); });
 }
 
+void add_resample(CLI::App& app) {
+  auto o = std::make_shared<resample_args>();
+  auto* sub = app.add_subcommand("resample", "Resample every point to another frame rate (anti-aliased going down); gaps "
+                                             "bridged only where gapless fill would fill them");
+  sub->add_option("IN", o->in, "C3D file to read (IN@FIRST:LAST: only those frames)")->required();
+  sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
+  sub->add_option("--rate", o->rate, "The new frame rate in Hz")
+      ->required()
+      ->check(finite_number("Hz", 0.0, 100000.0, true));
+  sub->add_option("--cutoff", o->cutoff, "Going down: the zero-phase Butterworth low-pass in Hz (default 0.4 x the new rate)")
+      ->check(finite_number("Hz", 0.0, std::numeric_limits<double>::infinity(), true));
+  sub->add_option("--max-gap", o->max_gap, "Longest gap the spline bridges, in frames (as gapless fill; longer gaps stay)")
+      ->check(whole_number("frames", 0))
+      ->capture_default_str();
+  sub->footer("Examples:\n  gapless resample walk_250Hz.c3d walk_100Hz.c3d --rate 100\n"
+              "  gapless resample sign_120Hz.c3d sign_100Hz.c3d --rate 100 --cutoff 12");
+  sub->callback([o] { run_resample(*o); });
+}
+
 void add_edit(CLI::App& app) {
   auto o = std::make_shared<edit_args>();
   auto* sub = app.add_subcommand("edit", "Merge, drop, keep or rename markers; everything else as read");
@@ -497,6 +516,7 @@ int main(int argc, char** argv) {
   gapless::cli::add_convert(app);
   gapless::cli::add_trim(app);
   gapless::cli::add_edit(app);
+  gapless::cli::add_resample(app);
   gapless::cli::add_fill(app);
   gapless::cli::add_filter(app);
   gapless::cli::add_clean(app);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end tests of the sign workflow's editing commands: frame ranges (IN.c3d@FIRST:LAST) on
-# every command that reads a take, `gapless trim`, `gapless edit`, `segment --all` and
+# every command that reads a take, `gapless trim`, `gapless resample`, `gapless edit`, `segment --all` and
 # `gapless split` (several signs per take), `info --gaps`, `fill --dry-run`, and the
 # C3D events that splice writes (read back by tests/cli/c3d_events.py, a reader written apart
 # from the tool's).
@@ -94,6 +94,55 @@ d=json.load(sys.stdin)['signs']; m=json.load(open('$work/m1.json'))
 assert [(x['first_frame'], x['last_frame']) for x in d]==[(m['first_frame'], m['last_frame'])], (d, m)\""
 fi
 
+# --- resample --------------------------------------------------------------------------
+# A reader of the points (Intel float files, as gapless writes them), for the checks below.
+cat > "$work/points.py" <<'PY'
+import struct, sys
+def points(path):
+    b = open(path, "rb").read()
+    n, analog = struct.unpack_from("<HH", b, 2)
+    first, last = struct.unpack_from("<HH", b, 6)
+    start = struct.unpack_from("<H", b, 16)[0]
+    frames, words = last - first + 1, 4 * n + analog
+    data = struct.unpack_from("<%df" % (frames * words), b, (start - 1) * 512)
+    return first, [[data[f * words + 4 * m:f * words + 4 * m + 4] for m in range(n)] for f in range(frames)]
+PY
+check "resample 100 -> 200 Hz keeps every old sample at its time, and 200 -> 100 Hz gives the take back" bash -c \
+  "'$gapless' resample '$s/cat.truth.c3d' '$work/up.c3d' --rate 200 | grep -q '^wrote .*: [0-9]* frames at 200 Hz' &&
+   '$gapless' resample '$work/up.c3d' '$work/down.c3d' --rate 100 | grep -q '^anti-aliasing: zero-phase Butterworth low-pass, order 4, 40 Hz' &&
+   PYTHONPATH='$work' $py -c 'from points import points
+f0, a = points(\"$s/cat.truth.c3d\"); f1, b = points(\"$work/up.c3d\"); f2, c = points(\"$work/down.c3d\")
+assert (f0, f1, f2) == (1, 1, 1) and len(b) == 2 * len(a) - 1 and len(c) == len(a), (len(a), len(b), len(c))
+err = max(abs(a[f][m][k] - b[2 * f][m][k]) for f in range(len(a)) for m in range(len(a[0])) for k in range(3))
+assert err < 1e-3, err
+back = max(abs(a[f][m][k] - c[f][m][k]) for f in range(len(a)) for m in range(len(a[0])) for k in range(3))
+assert back < 0.05, back
+print(err, back)'"
+check "resample bridges a gap only where fill would fill it; a longer one stays a gap" bash -c \
+  "'$gapless' info --json '$s/cat-black.c3d' > '$work/r0.json' &&
+   '$gapless' resample '$s/cat-black.c3d' '$work/r1.c3d' --rate 200 --max-gap 0 | grep -q '^gaps: 0 of .* bridged' &&
+   '$gapless' resample '$s/cat-black.c3d' '$work/r2.c3d' --rate 200 > '$work/r2.txt' &&
+   '$gapless' fill --method spline --dry-run '$s/cat-black.c3d' > '$work/fill.txt' &&
+   $py -c 'import json, re
+before=json.load(open(\"$work/r0.json\"))[\"total_gaps\"]
+left=int(re.search(r\"^after: +([0-9]+) gaps\", open(\"$work/fill.txt\").read(), re.M).group(1))
+line=open(\"$work/r2.txt\").read()
+assert re.search(r\"^gaps: %d of %d bridged by the spline .* %d kept as gaps$\" % (before-left, before, left), line, re.M), (line, before, left)' &&
+   '$gapless' info --json '$work/r1.c3d' | $py -c 'import json,sys
+d=json.load(sys.stdin); r=json.load(open(\"$work/r0.json\"))
+assert abs(d[\"missing_fraction\"] - r[\"missing_fraction\"]) < 0.01, (d[\"missing_fraction\"], r[\"missing_fraction\"])'"
+fails_with "resample refuses --cutoff going up" "--cutoff is the anti-aliasing low-pass of going down" \
+  "$gapless" resample "$s/cat.c3d" "$work/x.c3d" --rate 200 --cutoff 30
+fails_with "resample refuses a cutoff above the new Nyquist" "is not below the new Nyquist frequency 25 Hz" \
+  "$gapless" resample "$s/cat.c3d" "$work/x.c3d" --rate 50 --cutoff 30
+fails_with "resample needs --rate" "--rate is required" "$gapless" resample "$s/cat.c3d" "$work/x.c3d"
+if [ -d "$data" ]; then
+  check "resample of a real recording keeps its analog data when its rate is a multiple of the new rate" bash -c \
+    "'$gapless' resample '$data/Eb015pi.c3d' '$work/eb100.c3d' --rate 100 >/dev/null &&
+     '$gapless' info --json '$work/eb100.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"rate_hz\"], d[\"frames\"], d[\"analog_channels\"], d[\"analog_rate_hz\"])==(100, 899, 16, 200), d' &&
+     '$gapless' resample '$data/Eb015pi.c3d' '$work/eb30.c3d' --rate 30 | grep -q '^analog: not written (16 channels at 200 Hz)'"
+fi
+
 # --- edit ------------------------------------------------------------------------------
 check "edit --merge fills A's gaps from B (drops B), --drop and --rename, and says so" bash -c \
   "'$gapless' info --gaps --json '$s/cat-black.c3d' > '$work/cb.gaps.json' &&
@@ -182,5 +231,12 @@ assert [x[\"frame\"] for x in d]==sorted(x[\"frame\"] for x in d) and min(x[\"fr
     "'$gapless' splice --no-trim --no-align --hands RFT1 --frames 10 '$data/Eb015pi.c3d@1:100' '$data/Eb015pi.c3d@200:300' -o '$work/ebs.c3d' 2>/dev/null |
      grep -q '^not written: the analog data of .*Eb015pi.c3d@1:100 (16 channels)'"
 fi
+
+check "resample keeps the EVENT group's times and moves nothing else" bash -c \
+  "'$gapless' resample '$work/cbp.c3d' '$work/cbp200.c3d' --rate 200 >/dev/null &&
+   $py '$events_py' '$work/cbp200.c3d' | $py -c 'import json,sys
+a=json.load(open(\"$work/cbp.events.json\"))[\"events\"]; b=json.load(sys.stdin)[\"events\"]
+assert [(x[\"label\"], round(x[\"time_s\"], 4)) for x in a]==[(x[\"label\"], round(x[\"time_s\"], 4)) for x in b], (a, b)
+assert [2 * x[\"frame\"] - 1 for x in a]==[x[\"frame\"] for x in b], (a, b)'"
 
 finish
