@@ -32,6 +32,7 @@ struct boundary_settings {
 struct info_args {
   std::string file;
   bool json = false, gaps = false; ///< --gaps: every gap with its frames
+  std::string report;              ///< --report FILE.json (reports.md)
 };
 void run_info(const info_args& o);
 
@@ -94,6 +95,7 @@ struct segment_args {
   bool all = false;    ///< --all: every sign of the take (splice::find_all_signs)
   std::string events;  ///< --events OUT.c3d: a copy of the take with the signs as C3D events
   double min_confidence = 0; ///< --min-confidence: with --all, only signs at least this clearly cut
+  std::string report;        ///< --report FILE.json (reports.md)
 };
 void run_segment(const segment_args& o);
 
@@ -120,6 +122,8 @@ struct splice_args {
   bool no_trim = false, no_align = false, rotate = false, rigid = false;
   bool own_timing = false; ///< a leaving or joining hand moves on its own duration
   bool arch_given = false; ///< --arch was on the command line (else it is fitted to the takes)
+  bool json = false;       ///< --json: the report on stdout, the log on stderr
+  std::string report;      ///< --report FILE.json (reports.md)
 };
 void run_splice(const splice_args& o);
 
@@ -128,6 +132,7 @@ struct compare_args {
   index_type band = 0;
   bool json = false, per_marker = false;
   bool whole_natural = false; ///< compare the whole natural take, not only its signing
+  std::string report;         ///< --report FILE.json (reports.md)
 };
 void run_compare(const compare_args& o);
 

@@ -58,7 +58,7 @@ nlohmann::json to_json(const metrics::compare_report& r) {
 } // namespace
 
 void run_compare(const compare_args& o) {
-  check_files({o.spliced, o.natural}, {});
+  check_files({o.spliced, o.natural}, {o.report});
   const auto spliced = load(o.spliced).points;
   const auto natural_take = load(o.natural).points;
   // The spliced sentence runs from its first sign's start to its last sign's end; the natural
@@ -111,7 +111,7 @@ void run_compare(const compare_args& o) {
                         "; name the speed markers with --speed-markers");
   }
   const auto r = metrics::compare(spliced, natural, co);
-  if (o.json) {
+  if (o.json || !o.report.empty()) {
     auto j = to_json(r);
     j["speed_markers_rule"] = speed_rule;
     j["spliced"] = o.spliced;
@@ -119,9 +119,9 @@ void run_compare(const compare_args& o) {
     j["natural_first_frame"] = natural.first_frame();
     j["natural_last_frame"] = natural.frame_number(natural.frames() - 1);
     j["compared"] = compared;
-    std::cout << json_text(j, 2) << '\n';
-    return;
+    emit_report(std::move(j), "compare", o.json, o.report);
   }
+  if (o.json) return;
   auto row = [](const std::string& what, double spliced_value, double natural_value, const std::string& unit) {
     std::cout << std::left << std::setw(22) << what << std::right << std::setw(12) << spliced_value << std::setw(12)
               << natural_value << "  " << unit << '\n';

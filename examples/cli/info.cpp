@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "checks.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "json_text.hpp"
@@ -144,13 +145,12 @@ nlohmann::json to_json(const std::string& file, const c3d::recording& rec, const
 } // namespace
 
 void run_info(const info_args& o) {
+  check_files({o.file}, {o.report});
   const auto rec = load(o.file);
   const auto& c = rec.points;
   const auto report = report_gaps(c);
-  if (o.json) {
-    std::cout << json_text(to_json(o.file, rec, report, o.gaps), 2) << '\n';
-    return;
-  }
+  if (o.json || !o.report.empty()) emit_report(to_json(o.file, rec, report, o.gaps), "info", o.json, o.report);
+  if (o.json) return;
   const auto outputs = model_outputs(c);
   std::cout << "file:     " << o.file << '\n'
             << "markers:  " << c.markers() - static_cast<index_type>(outputs.size()) << '\n';

@@ -92,6 +92,7 @@ void add_info(CLI::App& app) {
   sub->add_option("FILE", o->file, "C3D file to describe (FILE@FIRST:LAST: only those frames)")->required();
   sub->add_flag("--json", o->json, "Print JSON instead of a table");
   sub->add_flag("--gaps", o->gaps, "Also list every gap with its first and last frame");
+  sub->add_option("--report", o->report, "Also write the JSON report to this file (docs/reference/reports.md)");
   sub->footer("Example: gapless info take.c3d@100:400 --gaps");
   sub->callback([o] { run_info(*o); });
 }
@@ -252,6 +253,7 @@ void add_segment(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--events", o->events, "Write a copy of the take with the signs as C3D events (Sign start, Sign end)");
   sub->add_flag("--json", o->json, "Print JSON instead of text");
+  sub->add_option("--report", o->report, "Also write the JSON report to this file (docs/reference/reports.md)");
   sub->footer("Examples:\n  gapless segment sign.c3d\n  gapless segment --all session.c3d --events session.signs.c3d");
   sub->callback([o] { run_segment(*o); });
 }
@@ -325,6 +327,8 @@ void add_splice(CLI::App& app) {
   add_boundary_options(*sub, o->bounds);
   sub->add_option("--annotations", o->annotations,
                   "Write JSON: the sentence's parts (sign / transition) and every frame's source");
+  sub->add_flag("--json", o->json, "Print the JSON report on stdout (the log goes to stderr)");
+  sub->add_option("--report", o->report, "Also write the JSON report to this file (docs/reference/reports.md)");
   sub->callback([o, arch] {
     o->arch_given = arch->count() > 0;
     run_splice(*o);
@@ -340,6 +344,7 @@ void add_compare(CLI::App& app) {
                   "NATURAL@FIRST:LAST")
       ->required();
   sub->add_flag("--whole-natural", o->whole_natural, "Compare with every frame of the natural take");
+  sub->add_option("--report", o->report, "Also write the JSON report to this file (docs/reference/reports.md)");
   sub->add_option("--speed-markers", o->speed_markers,
                   "Markers whose speed gives peak speed, SPARC and LDLJ (default: the natural take's hand markers)");
   sub->add_option("--dtw-band", o->band, "Sakoe-Chiba band of the DTW in frames (0: none)")

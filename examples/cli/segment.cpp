@@ -178,7 +178,8 @@ namespace {
 /// `rec` with the signs as events of the EVENT group ("Sign start" and "Sign end" at each sign's
 /// first and last frame, context General, after the events the file had), written to `out`.
 void write_sign_events(c3d::recording rec, const std::vector<std::pair<index_type, index_type>>& signs,
-                       const std::vector<double>& confidence, const std::string& in, const std::string& out) {
+                       const std::vector<double>& confidence, const std::string& in, const std::string& out,
+                       std::ostream& log) {
   auto events = c3d::events_of(rec);
   const auto& c = rec.points;
   for (std::size_t k = 0; k < signs.size(); ++k) {
@@ -189,7 +190,7 @@ void write_sign_events(c3d::recording rec, const std::vector<std::pair<index_typ
   }
   c3d::set_events(rec, events);
   save(rec, in, out);
-  std::cout << "wrote " << out << ": a copy of the take with " << 2 * signs.size() << " sign events (Sign start, Sign end)\n";
+  log << "wrote " << out << ": a copy of the take with " << 2 * signs.size() << " sign events (Sign start, Sign end)\n";
 }
 
 /// Throws usage_error unless the take's hands can be guessed (or are given).
@@ -216,18 +217,19 @@ void print_all_signs(const clip<double>& take, const splice::all_signs& a) {
 } // namespace
 
 void run_segment(const segment_args& o) {
-  check_files({o.file}, {o.events});
+  check_files({o.file}, {o.events, o.report});
   if (o.min_confidence > 0 && !o.all) throw usage_error("--min-confidence goes with --all (one sign has no neighbours to be told from)");
   const auto rec = load(o.file);
   const auto& take = rec.points;
   check_hands(take, o.bounds, o.file);
   if (o.all) {
     const auto a = find_all_signs(take, o.bounds, o.min_confidence);
-    if (o.json) {
+    if (o.json || !o.report.empty()) {
       auto j = all_signs_json(take, a);
       j["file"] = o.file;
-      std::cout << json_text(j, 2) << '\n';
-    } else {
+      emit_report(std::move(j), "segment --all", o.json, o.report);
+    }
+    if (!o.json) {
       std::cout << "file:     " << o.file << '\n';
       print_all_signs(take, a);
     }
@@ -235,18 +237,18 @@ void run_segment(const segment_args& o) {
       std::vector<std::pair<index_type, index_type>> rows;
       std::vector<double> confidence;
       for (const auto& f : a.signs) rows.emplace_back(f.begin, f.end), confidence.push_back(f.confidence);
-      write_sign_events(rec, rows, confidence, o.file, o.events);
+      write_sign_events(rec, rows, confidence, o.file, o.events, o.json ? std::cerr : std::cout);
     }
     return;
   }
   const auto b = find_sign_boundaries(take, o.bounds);
-  if (!o.events.empty()) write_sign_events(rec, {{b.begin, b.end}}, {}, o.file, o.events);
-  if (o.json) {
+  if (!o.events.empty()) write_sign_events(rec, {{b.begin, b.end}}, {}, o.file, o.events, o.json ? std::cerr : std::cout);
+  if (o.json || !o.report.empty()) {
     auto j = boundaries_json(take, b);
     j["file"] = o.file;
-    std::cout << json_text(j, 2) << '\n';
-    return;
+    emit_report(std::move(j), "segment", o.json, o.report);
   }
+  if (o.json) return;
   std::cout << "file:     " << o.file << '\n'
             << "sign:     frames " << take.frame_number(b.begin) << " to " << take.frame_number(b.end - 1) << " ("
             << b.end - b.begin << " frames, " << std::fixed << std::setprecision(2)

@@ -187,12 +187,24 @@ skeleton::body<double> rotation_body(const splice_args& o, const std::vector<c3d
 double default_max_transition_seconds() { return splice::concatenate_options{}.max_transition_seconds; }
 
 void run_splice(const splice_args& o) {
+  // With --json the report is stdout's only text: the log goes to stderr.
+  struct log_to_stderr {
+    std::streambuf* saved = nullptr;
+    explicit log_to_stderr(bool on) : saved(on ? std::cout.rdbuf(std::cerr.rdbuf()) : nullptr) {}
+    ~log_to_stderr() { restore(); }
+    void restore() {
+      if (saved) std::cout.rdbuf(saved);
+      saved = nullptr;
+    }
+    log_to_stderr(const log_to_stderr&) = delete;
+    log_to_stderr& operator=(const log_to_stderr&) = delete;
+  } redirect(o.json);
   check_method(o);
   std::error_code ec;
   const bool template_file = !o.template_name.empty() && std::filesystem::exists(o.template_name, ec);
   auto inputs = o.in;
   if (template_file) inputs.push_back(o.template_name);
-  check_files(inputs, {o.out, o.annotations});
+  check_files(inputs, {o.out, o.annotations, o.report});
   if (!o.ranges.empty() && o.ranges.size() != 1 && o.ranges.size() != o.in.size())
     throw usage_error(std::to_string(o.ranges.size()) + " --range options for " + std::to_string(o.in.size()) +
                       " takes; give one for every take or one per take");
@@ -271,15 +283,31 @@ void run_splice(const splice_args& o) {
   std::cout << "wrote " << o.out << ": " << s.clip.frames() << " frames (" << std::fixed << std::setprecision(2)
             << double(s.clip.frames()) / s.clip.rate() << " s), " << s.clip.markers() << " markers, " << events.size()
             << " events\n";
+  auto j = sentence_json(s, o.in, signs);
+  j["output"] = o.out;
+  j["method"] = o.method;
+  j["space"] = o.space;
+  j["boundaries"] = found;
   if (!o.annotations.empty()) {
-    auto j = sentence_json(s, o.in, signs);
-    j["output"] = o.out;
-    j["method"] = o.method;
-    j["space"] = o.space;
-    j["boundaries"] = found;
     std::ofstream file(o.annotations);
     file << json_text(j, 2) << '\n';
     if (!file) throw usage_error("cannot write \"" + o.annotations + "\"");
+  }
+  if (o.json || !o.report.empty()) {
+    nlohmann::json written = nlohmann::json::array();
+    for (const auto& e : events)
+      written.push_back({{"frame", c3d::frame_of_event(e.seconds, s.clip.rate())},
+                         {"time_s", e.seconds},
+                         {"context", e.context},
+                         {"label", e.label},
+                         {"description", e.description}});
+    j["events"] = std::move(written);
+    j["frames"] = s.clip.frames();
+    j["markers"] = s.clip.markers();
+    j.erase("sources"); // one per frame: in --annotations, not in the report
+    std::cout.flush();
+    redirect.restore();
+    emit_report(std::move(j), "splice", o.json, o.report);
   }
 }
 

@@ -232,6 +232,25 @@ assert [x[\"frame\"] for x in d]==sorted(x[\"frame\"] for x in d) and min(x[\"fr
      grep -q '^not written: the analog data of .*Eb015pi.c3d@1:100 (16 channels)'"
 fi
 
+# --- reports -----------------------------------------------------------------------------
+check "every report has the schema, its version and the command; --report writes it beside the text" bash -c \
+  "'$gapless' info --json '$s/cat.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"schema\"], d[\"schema_version\"], d[\"command\"])==(\"gapless-report\", 1, \"info\"), d' &&
+   '$gapless' info '$s/cat.c3d' --report '$work/info.json' | grep -q '^markers:  41' &&
+   '$gapless' segment '$s/cat.c3d' --report '$work/seg.json' | grep -q '^sign: ' &&
+   '$gapless' segment --all --json '$s/cat.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); assert d[\"command\"]==\"segment --all\" and len(d[\"signs\"])==1, d' &&
+   '$gapless' compare '$work/cbp.c3d' '$s/cat-black.c3d' --report '$work/cmp.json' | grep -q '^compared ' &&
+   $py -c 'import json
+for f, c in ((\"info\", \"info\"), (\"seg\", \"segment\"), (\"cmp\", \"compare\")):
+  d=json.load(open(\"$work/%s.json\" % f)); assert (d[\"schema\"], d[\"schema_version\"], d[\"command\"])==(\"gapless-report\", 1, c), d
+assert json.load(open(\"$work/seg.json\"))[\"first_frame\"] > 1'"
+check "splice --json: the report alone on stdout (the log on stderr), with its parts and events" bash -c \
+  "'$gapless' splice --json '$s/cat.c3d' '$s/black.c3d' -o '$work/sj.c3d' 2>'$work/sj.log' | $py -c 'import json,sys
+d=json.load(sys.stdin); assert d[\"command\"]==\"splice\" and d[\"output\"].endswith(\"sj.c3d\"), d
+assert [p[\"kind\"] for p in d[\"parts\"]]==[\"sign\", \"transition\", \"sign\"] and [e[\"label\"] for e in d[\"events\"]]==[\"cat\", \"Transition start\", \"Transition end\", \"black\"], d
+assert d[\"frames\"]==d[\"parts\"][-1][\"last_frame\"] and \"sources\" not in d' && grep -q '^wrote .*sj.c3d' '$work/sj.log'"
+fails_with "a report is never written over an input" "refusing to overwrite the input file" \
+  "$gapless" info "$s/cat.c3d" --report "$s/cat.c3d"
+
 check "resample keeps the EVENT group's times and moves nothing else" bash -c \
   "'$gapless' resample '$work/cbp.c3d' '$work/cbp200.c3d' --rate 200 >/dev/null &&
    $py '$events_py' '$work/cbp200.c3d' | $py -c 'import json,sys
