@@ -239,6 +239,18 @@ double seconds_of_frame(long frame, double rate_hz);
 /// out of range or given twice.
 recording select_points(const recording& rec, const std::vector<Eigen::Index>& keep);
 
+/// An event of either kind at its frame number (the file's numbering).
+struct framed_event {
+  long frame = 0;
+  trial_event event;        ///< a header event: its label, context "", seconds from the first frame stored
+  bool from_header = false; ///< from the header's event table, not the EVENT group
+};
+
+/// Every event of `rec` at its frame: the EVENT group's (frame round(t · rate) + 1) and the
+/// header table's (frame first_frame + round(t · rate): its times count from the first frame
+/// stored), in the order of their frames (the EVENT group's first among equals).
+std::vector<framed_event> events_with_frames(const recording& rec);
+
 /// What `cut` kept and dropped, for the command that cut to say.
 struct cut_report {
   long first_frame = 0, last_frame = 0; ///< the frames kept (the file's numbering)

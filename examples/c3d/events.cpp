@@ -111,6 +111,17 @@ void set_events(recording& rec, const std::vector<trial_event>& events) {
   set_parameter(rec, parameter::from_integers("EVENT", "GENERIC_FLAGS", flags, {n}));
 }
 
+std::vector<framed_event> events_with_frames(const recording& rec) {
+  std::vector<framed_event> out;
+  const double rate = rec.points.rate();
+  for (auto& e : events_of(rec)) out.push_back({frame_of_event(e.seconds, rate), std::move(e), false});
+  for (const auto& e : rec.events)
+    out.push_back({rec.points.first_frame() + std::lround(double(e.time_seconds) * rate),
+                   trial_event{"", e.label, "", "", double(e.time_seconds)}, true});
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  return out;
+}
+
 long frame_of_event(double seconds, double rate_hz) { return std::lround(seconds * rate_hz) + 1; }
 
 double seconds_of_frame(long frame, double rate_hz) { return double(frame - 1) / rate_hz; }

@@ -21,26 +21,6 @@ namespace gapless::cli {
 
 namespace {
 
-/// Every event of the file, the EVENT group's (frame 1 at 0 s) and the header's table's (its
-/// times from the first frame stored), each with its frame number, in the order of their frames.
-struct shown_event {
-  long frame = 0;
-  double seconds = 0;
-  std::string context, label, description, source;
-};
-
-std::vector<shown_event> events_to_show(const c3d::recording& rec) {
-  std::vector<shown_event> out;
-  const double rate = rec.points.rate();
-  for (const auto& e : c3d::events_of(rec))
-    out.push_back({c3d::frame_of_event(e.seconds, rate), e.seconds, e.context, e.label, e.description, "EVENT"});
-  for (const auto& e : rec.events)
-    out.push_back({rec.points.first_frame() + std::lround(double(e.time_seconds) * rate), double(e.time_seconds), "", e.label,
-                   "", "header"});
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
-  return out;
-}
-
 /// Every gap of every point: its kind and frames (the file's numbering).
 nlohmann::json gaps_json(const clip<double>& c) {
   nlohmann::json out = nlohmann::json::array();
@@ -107,13 +87,13 @@ nlohmann::json to_json(const std::string& file, const c3d::recording& rec, const
                        {"valid_frames", m.valid_frames}});
   }
   nlohmann::json events = nlohmann::json::array();
-  for (const auto& e : events_to_show(rec))
-    events.push_back({{"frame", e.frame},
+  for (const auto& [frame, e, from_header] : c3d::events_with_frames(rec))
+    events.push_back({{"frame", frame},
                       {"time_s", e.seconds},
                       {"context", e.context},
                       {"label", e.label},
                       {"description", e.description},
-                      {"source", e.source}});
+                      {"source", from_header ? "header" : "EVENT"}});
   nlohmann::json longest_gap = nullptr;
   if (const auto g = longest_interior_gap(c))
     longest_gap = {{"marker", g->marker},
@@ -176,13 +156,12 @@ void run_info(const info_args& o) {
             << "analog:   " << rec.analog.cols() << " channels";
   if (rec.analog.cols() > 0) std::cout << " at " << rec.analog_rate() << " Hz";
   std::cout << '\n';
-  const auto events = events_to_show(rec);
+  const auto events = c3d::events_with_frames(rec);
   std::cout << "events:   " << events.size() << '\n';
-  for (const auto& e : events)
-    std::cout << "  frame " << e.frame << " (" << std::setprecision(3) << e.seconds << " s)  "
+  for (const auto& [frame, e, from_header] : events)
+    std::cout << "  frame " << frame << " (" << std::setprecision(3) << e.seconds << " s)  "
               << (e.context.empty() ? std::string() : e.context + "  ") << e.label
-              << (e.description.empty() ? std::string() : "  — " + e.description) << (e.source == "header" ? "  [header]" : "")
-              << '\n';
+              << (e.description.empty() ? std::string() : "  — " + e.description) << (from_header ? "  [header]" : "") << '\n';
   std::cout << '\n';
   print_gap_table(std::cout, report);
   if (const auto g = longest_interior_gap(c))

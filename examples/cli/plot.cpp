@@ -40,6 +40,7 @@ constexpr const char* input_colours[] = {"#1f77b4", "#d95f02"};
 constexpr const char* input_dashes[] = {"", "6 3"};
 constexpr const char* filled_colour = "#1b9e77";
 constexpr const char* transition_colour = "#7b3294";
+constexpr const char* event_colour = "#b35806";
 constexpr const char* axis_names[] = {"x", "y", "z"};
 constexpr double band_opacity = 0.15;
 
@@ -246,6 +247,7 @@ struct figure {
   std::vector<rows> spans; // rows shown of each take (the first take's --range, the same rows of the second)
   std::optional<take> raw; // the first take before filling
   std::vector<transition> transitions;
+  std::vector<c3d::framed_event> events; // the first take's C3D events
   std::string title;
   std::string time = "seconds"; // the time axis: seconds, frames or both
   axis vertical = axis::z;      // the paths' up
@@ -273,6 +275,7 @@ void draw_title_and_legend(svg::document& doc, const figure& fig, double left, b
   }
   if (fig.raw) l.mark("filled (gap in " + file_name(fig.raw->file) + ")", filled_colour, false);
   if (!fig.transitions.empty()) l.band("transition", transition_colour);
+  if (!fig.events.empty()) l.line("C3D event", event_colour, "2 2", 1);
 }
 
 // --- trajectories: x, y, z against time -----------------------------------------------------
@@ -303,6 +306,26 @@ void draw_panel(svg::document& doc, const figure& fig, std::size_t k, int a, con
       doc.text(f.px(t_mid), f.top + 12, "transition " + std::to_string(t.number),
                {.class_name = "transition-label", .size = 10, .anchor = "middle", .fill = transition_colour});
     }
+  }
+  // The first take's events: a dotted line each, labelled over the top panel on up to three
+  // rows, so that labels of events close together do not overlap.
+  std::array<double, 3> row_end{};
+  row_end.fill(-1e9);
+  for (const auto& [frame, e, from_header] : fig.events) {
+    const index_type row = frame - first.first_frame();
+    if (row < fig.spans[0].first || row >= fig.spans[0].second) continue;
+    const double x = f.px(first.seconds(row));
+    doc.line(x, f.top, x, f.top + f.height, {.class_name = "event", .stroke = event_colour, .dash = "2 2"});
+    if (a != 0) continue;
+    const std::string label = (e.context.empty() ? "" : e.context + " ") + e.label;
+    const double width = 5.2 * double(label.size()); // 9-unit sans serif, about
+    for (std::size_t line = 0; line < row_end.size(); ++line)
+      if (x + 2 > row_end[line] + 4) {
+        doc.text(x + 2, f.top + f.height - 4 - 11 * double(line), label,
+                 {.class_name = "event-label", .size = 9, .fill = event_colour});
+        row_end[line] = x + 2 + width;
+        break;
+      }
   }
   for (std::size_t i = 0; i < fig.takes.size(); ++i) {
     const std::string n = std::to_string(i + 1);
@@ -483,6 +506,7 @@ std::string write_plot(const plot_request& r) {
   for (std::size_t i = 0; i < r.in.size(); ++i) {
     auto rec = load(r.in[i]);
     if (i == 0 && r.kind == "paths" && !up) up = plot_vertical(rec);
+    if (i == 0) fig.events = c3d::events_with_frames(rec);
     fig.takes.push_back({r.in[i], labels.empty() ? file_name(r.in[i]) : labels[i], std::move(rec.points), {}});
   }
   if (!r.raw.empty()) fig.raw = take{r.raw, file_name(r.raw), load(r.raw).points, {}};

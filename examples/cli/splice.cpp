@@ -33,22 +33,6 @@ namespace gapless::cli {
 
 namespace {
 
-/// A take's events at its own frame numbers: the EVENT group's, then the header's table.
-struct take_event {
-  long frame = 0;
-  c3d::trial_event event;
-};
-
-std::vector<take_event> events_of_take(const c3d::recording& rec) {
-  std::vector<take_event> out;
-  const double rate = rec.points.rate();
-  for (auto& e : c3d::events_of(rec)) out.push_back({c3d::frame_of_event(e.seconds, rate), std::move(e)});
-  for (const auto& e : rec.events)
-    out.push_back({rec.points.first_frame() + std::lround(double(e.time_seconds) * rate),
-                   c3d::trial_event{"General", e.label, "from the header's event table", "", 0}});
-  return out;
-}
-
 /// The name a sign goes by in the sentence's events: its file's stem and, for a take given with a
 /// range, that range ("cat", "story@120:480").
 std::string sign_name(const std::string& argument) {
@@ -64,7 +48,7 @@ std::string sign_name(const std::string& argument) {
 /// left out and said on `log`.
 std::vector<c3d::trial_event> sentence_events(const splice::sentence<double>& s, const std::vector<std::string>& in,
                                               const std::vector<splice::sign<double>>& signs,
-                                              const std::vector<std::vector<take_event>>& own, const std::string& method,
+                                              const std::vector<std::vector<c3d::framed_event>>& own, const std::string& method,
                                               std::ostream& log) {
   const auto& c = s.clip;
   const double rate = c.rate();
@@ -96,6 +80,7 @@ std::vector<c3d::trial_event> sentence_events(const splice::sentence<double>& s,
       const long row = e.frame - signs[k].take.first_frame();
       if (row >= 0 && row < signs[k].take.frames() && row_of[std::size_t(row)] >= 0) {
         out.push_back(e.event);
+        if (e.from_header) out.back().context = "General"; // the header's table has no context
         out.back().seconds = at(row_of[std::size_t(row)]);
       } else {
         dropped.push_back(e.event.label + " at frame " + std::to_string(e.frame));
@@ -210,8 +195,8 @@ void run_splice(const splice_args& o) {
                       " takes; give one for every take or one per take");
   std::vector<c3d::recording> recs;
   for (const auto& in : o.in) recs.push_back(load(in));
-  std::vector<std::vector<take_event>> own; // each take's events, kept at their new frames
-  for (const auto& rec : recs) own.push_back(events_of_take(rec));
+  std::vector<std::vector<c3d::framed_event>> own; // each take's events, kept at their new frames
+  for (const auto& rec : recs) own.push_back(c3d::events_with_frames(rec));
   say_what_is_dropped(recs, o.in, std::cout);
   const double rate = recs[0].points.rate();
   if (o.frames > 0 && double(o.frames) > std::floor(o.max_transition * rate))

@@ -52,12 +52,8 @@ struct take_event {
 
 std::vector<take_event> events_of_take(const c3d::recording& rec) {
   std::vector<take_event> out;
-  const double rate = rec.points.rate();
-  for (const auto& e : c3d::events_of(rec))
-    out.push_back({c3d::frame_of_event(e.seconds, rate), e.label, e.context, e.description, "EVENT"});
-  for (const auto& e : rec.events)
-    out.push_back({rec.points.first_frame() + std::lround(double(e.time_seconds) * rate), e.label, "", "", "header"});
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  for (const auto& [frame, e, from_header] : c3d::events_with_frames(rec))
+    out.push_back({frame, e.label, e.context, e.description, from_header ? "header" : "EVENT"});
   return out;
 }
 

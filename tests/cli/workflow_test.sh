@@ -232,6 +232,13 @@ assert [x[\"frame\"] for x in d]==sorted(x[\"frame\"] for x in d) and min(x[\"fr
      grep -q '^not written: the analog data of .*Eb015pi.c3d@1:100 (16 channels)'"
 fi
 
+check "plot marks the take's C3D events on every panel, labelled over the first of each marker" bash -c \
+  "'$gapless' plot '$work/cbp.c3d' --markers RHAND,LHAND -o '$work/ev.svg' >/dev/null &&
+   [ \$(grep -o 'class=\"event\"' '$work/ev.svg' | wc -l) -eq \$((7 * 2 * 3)) ] &&
+   [ \$(grep -o 'class=\"event-label\"' '$work/ev.svg' | wc -l) -eq \$((7 * 2)) ] && grep -q '>General Transition start<' '$work/ev.svg' &&
+   '$gapless' plot '$work/cbp.c3d@1:100' --markers RHAND -o '$work/ev1.svg' 2>/dev/null >/dev/null &&
+   [ \$(grep -o 'class=\"event-label\"' '$work/ev1.svg' | wc -l) -eq 1 ]"
+
 # --- reports -----------------------------------------------------------------------------
 check "every report has the schema, its version and the command; --report writes it beside the text" bash -c \
   "'$gapless' info --json '$s/cat.c3d' | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"schema\"], d[\"schema_version\"], d[\"command\"])==(\"gapless-report\", 1, \"info\"), d' &&
