@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <mutex>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -223,7 +224,10 @@ std::vector<std::string> resolve_markers(const clip<double>& c, const std::vecto
 }
 
 void note_renamed_labels(const c3d::recording& rec, const std::string& file, std::ostream& os) {
-  static std::set<std::string> noted; // once per file and run
+  // Once per file and run; the folder form of clean, fill and filter reads files on several
+  // threads (batch.cpp), hence the lock.
+  static std::mutex noted_mutex;
+  static std::set<std::string> noted;
   const auto& names = rec.points.marker_names();
   std::vector<std::string> renamed;
   std::size_t repeated = 0, empty = 0;
@@ -232,7 +236,11 @@ void note_renamed_labels(const c3d::recording& rec, const std::string& file, std
     (rec.labels[i].empty() ? empty : repeated) += 1;
     renamed.push_back(names[i] + " (" + (rec.labels[i].empty() ? std::string("no label") : rec.labels[i]) + ")");
   }
-  if (renamed.empty() || !noted.insert(file).second) return;
+  if (renamed.empty()) return;
+  {
+    const std::lock_guard lock(noted_mutex);
+    if (!noted.insert(file).second) return;
+  }
   std::string what;
   if (repeated) what = std::to_string(repeated) + (repeated == 1 ? " repeated label" : " repeated labels");
   if (empty) what += (what.empty() ? "" : " and ") + std::to_string(empty) + (empty == 1 ? " empty label" : " empty labels");

@@ -2,7 +2,8 @@
 // gapless clean IN.c3d OUT.c3d [--config FILE.json] [--print-config]
 // relabel → (with a skeleton template: calibrate, relabel by the body) → fill → despike →
 // low-pass → virtual markers → floor and heading, one report per stage. The JSON config names
-// every option; `--print-config` prints the defaults.
+// every option; `--print-config` prints the defaults. With a folder IN, every *.c3d in it:
+// gapless clean [--config FILE.json] DIR -o OUTDIR [--jobs N] [--report FILE.json] [--overwrite] (batch.hpp).
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -20,6 +21,7 @@
 #include <gapless/markers/relabel.hpp>
 #include <gapless/skeleton/labels.hpp>
 
+#include "batch.hpp"
 #include "checks.hpp"
 #include "clean.hpp"
 #include "cli.hpp"
@@ -235,28 +237,57 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
   return rec;
 }
 
+namespace {
+
+/// The configuration of --config FILE ("" for the defaults), checked whole.
+json read_clean_config(const std::string& path) {
+  json user = json::object();
+  if (!path.empty()) {
+    std::ifstream file(path);
+    if (!file) throw usage_error("cannot read the config file " + path);
+    try {
+      user = json::parse(file);
+    } catch (const json::parse_error& e) {
+      throw usage_error("config " + path + " is not valid JSON (the error is at byte " + std::to_string(e.byte) + ")");
+    }
+  }
+  auto config = clean_config(user);
+  check_clean_config(config);
+  return config;
+}
+
+/// `gapless clean IN OUT` on one take with a checked configuration, its report to `log`; in
+/// a batch the reader's notes go to `log` too.
+take_numbers clean_take(const json& config, const std::string& in, const std::string& out, std::ostream& log, bool batch) {
+  auto rec = batch ? load_into_log(in, log) : load(in);
+  const auto before = report_gaps(rec.points);
+  const auto cleaned = clean_recording(std::move(rec), config, log);
+  save(cleaned, in, out);
+  log << "wrote " << out << '\n';
+  const auto after = report_gaps(cleaned.points);
+  return {.gaps_before = before.total_gaps(), .gaps_after = after.total_gaps(), .missing_before = before.total_missing(),
+          .missing_after = after.total_missing(), .spikes = std::nullopt};
+}
+
+} // namespace
+
 void run_clean(const clean_args& o) {
   if (o.print_config) {
     std::cout << json_text(default_clean_config(), 2) << '\n';
     return;
   }
+  if (const batch_request batch{"clean", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite}; is_batch(batch)) {
+    check_files({o.config}, {});
+    const auto config = read_clean_config(o.config);
+    run_batch(batch, [&config](const std::string& in, const std::string& out, std::ostream& log) {
+      check_files({in}, {out});
+      return clean_take(config, in, out, log, true);
+    });
+    return;
+  }
   if (o.in.empty() || o.out.empty()) throw usage_error("clean needs IN.c3d and OUT.c3d");
   check_files({o.in, o.config}, {o.out});
-  json user = json::object();
-  if (!o.config.empty()) {
-    std::ifstream file(o.config);
-    if (!file) throw usage_error("cannot read the config file " + o.config);
-    try {
-      user = json::parse(file);
-    } catch (const json::parse_error& e) {
-      throw usage_error("config " + o.config + " is not valid JSON (the error is at byte " + std::to_string(e.byte) + ")");
-    }
-  }
-  const auto config = clean_config(user);
-  check_clean_config(config);
-  const auto cleaned = clean_recording(load(o.in), config, std::cout);
-  save(cleaned, o.in, o.out);
-  std::cout << "wrote " << o.out << '\n';
+  clean_take(read_clean_config(o.config), o.in, o.out, std::cout, false);
 }
 
 } // namespace gapless::cli

@@ -29,6 +29,13 @@ struct boundary_settings {
   splice::boundary_options options(const clip<double>& take) const;
 };
 
+/// The folder form of clean, fill and filter (batch.hpp, docs/howto/batch.md).
+struct batch_settings {
+  std::string output_dir, report; ///< -o/--output OUTDIR, --report FILE.json
+  std::optional<unsigned> jobs;   ///< --jobs N (0: the machine's cores; not given: 1)
+  bool overwrite = false;         ///< --overwrite: replace outputs and logs already in OUTDIR
+};
+
 struct info_args {
   std::string file;
   bool json = false, gaps = false; ///< --gaps: every gap with its frames
@@ -70,6 +77,7 @@ struct fill_args {
   index_type min_valid = 2;
   bool list = false, keep_implausible = false;
   bool dry_run = false; ///< --dry-run: say what would be filled, write nothing (OUT may be left out)
+  batch_settings batch; ///< the folder form, IN a folder (batch.hpp, docs/howto/batch.md)
 };
 void run_fill(const fill_args& o);
 
@@ -79,12 +87,14 @@ struct filter_args {
   int order = 4;
   bool auto_cutoff = false, bridge = false, despike = false;
   unsigned threads = 1;
+  batch_settings batch; ///< the folder form, IN a folder (batch.hpp, docs/howto/batch.md)
 };
 void run_filter(const filter_args& o);
 
 struct clean_args {
   std::string in, out, config;
   bool print_config = false;
+  batch_settings batch; ///< the folder form, IN a folder (batch.hpp, docs/howto/batch.md)
 };
 void run_clean(const clean_args& o);
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // gapless filter [--despike] [--hampel K[,NSIGMA]] [--lowpass HZ | --auto-cutoff | --smooth gcv|mse|VARIANCE]
 //                [--order N] [--padding matlab|scipy] [--bridge] [--threads N] IN.c3d OUT.c3d
+// gapless filter [options] DIR -o OUTDIR [--jobs N] [--report FILE.json] [--overwrite]   (batch.hpp)
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -14,6 +15,7 @@
 #include <gapless/fill/bridge.hpp>
 #include <gapless/filter.hpp>
 
+#include "batch.hpp"
 #include "checks.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
@@ -63,18 +65,26 @@ struct marker_line {
   std::string cutoff = "-";
 };
 
-} // namespace
-
-void run_filter(const filter_args& o) {
-  check_files({o.in}, {o.out});
+/// The checks of the options that need no recording (before the first file of a batch).
+void check_filter_options(const filter_args& o) {
   const int lowpass_modes = int(o.lowpass.has_value()) + int(o.auto_cutoff) + int(!o.smooth.empty());
   if (lowpass_modes > 1) throw usage_error("choose one of --lowpass, --auto-cutoff and --smooth");
   if (lowpass_modes == 0 && o.hampel.empty() && !o.despike)
     throw usage_error("nothing to do: give --despike, --hampel, --lowpass, --auto-cutoff or --smooth");
-  const auto settings = o.hampel.empty() ? filter::hampel_options{} : parse_hampel(o.hampel);
+  if (!o.hampel.empty()) parse_hampel(o.hampel);
   if (!o.smooth.empty() && o.smooth != "gcv" && o.smooth != "mse") given_variance(o.smooth);
-  auto rec = load(o.in);
+}
+
+/// `gapless filter IN OUT` on one take, its report to `log`; in a batch the reader's notes go
+/// to `log` too.
+take_numbers filter_take(const filter_args& o, const std::string& in_file, const std::string& out_file, std::ostream& log,
+                         bool batch) {
+  check_files({in_file}, {out_file});
+  check_filter_options(o);
+  const auto settings = o.hampel.empty() ? filter::hampel_options{} : parse_hampel(o.hampel);
+  auto rec = batch ? load_into_log(in_file, log) : load(in_file);
   clip<double>& c = rec.points;
+  const auto before = report_gaps(c);
   changed_samples changed(c); // for the residual words
   if (o.lowpass) check_lowpass_cutoff("--lowpass", o.order, *o.lowpass, c.rate());
   const filter::clip_filter_options clip_options{.threads = o.threads};
@@ -90,7 +100,7 @@ void run_filter(const filter_args& o) {
 
   const auto count_spikes = [&](filter::filter_result<double>&& result) {
     for (const auto& r : result.report.replaced) ++lines[static_cast<std::size_t>(r.marker_index)].spikes;
-    std::cout << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
+    log << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
     changed.note(c, result.clip);
     c = std::move(result.clip);
   };
@@ -150,7 +160,7 @@ void run_filter(const filter_args& o) {
       const auto estimate = filter::noise_variance(c, {.model_outputs = true});
       if (!estimate) throw usage_error("--smooth mse: no three consecutive valid samples to estimate the noise from");
       const double variance = *estimate;
-      std::cout << "noise variance estimated from second differences: " << variance << " mm^2\n";
+      log << "noise variance estimated from second differences: " << variance << " mm^2\n";
       spline.smoothing = filter::predicted_mse{.variance = variance};
     } else {
       spline.smoothing = filter::given_variance{.variance = given_variance(o.smooth)};
@@ -164,18 +174,37 @@ void run_filter(const filter_args& o) {
 
   std::size_t width = 6;
   for (const auto& n : c.marker_names()) width = std::max(width, n.size());
-  std::cout << std::left << std::setw(static_cast<int>(width)) << "marker" << std::right << std::setw(8) << "spikes"
-            << std::setw(16) << "low-pass" << std::setw(14) << "runs skipped" << '\n';
+  log << std::left << std::setw(static_cast<int>(width)) << "marker" << std::right << std::setw(8) << "spikes"
+      << std::setw(16) << "low-pass" << std::setw(14) << "runs skipped" << '\n';
+  index_type spikes = 0;
   for (index_type m = 0; m < c.markers(); ++m) {
     const auto& l = lines[static_cast<std::size_t>(m)];
-    std::cout << std::left << std::setw(static_cast<int>(width)) << c.marker_name(m) << std::right << std::setw(8)
-              << l.spikes << std::setw(16) << l.cutoff << std::setw(14) << l.skipped << '\n';
+    log << std::left << std::setw(static_cast<int>(width)) << c.marker_name(m) << std::right << std::setw(8) << l.spikes
+        << std::setw(16) << l.cutoff << std::setw(14) << l.skipped << '\n';
+    spikes += l.spikes;
   }
   if (const auto outputs = model_outputs(c); !outputs.empty())
-    std::cout << left_alone_text(outputs).substr(2) << " (the filters work on markers)\n";
+    log << left_alone_text(outputs).substr(2) << " (the filters work on markers)\n";
   changed.mark(rec);
-  save(rec, o.in, o.out);
-  std::cout << "wrote " << o.out << '\n';
+  save(rec, in_file, out_file);
+  log << "wrote " << out_file << '\n';
+  const auto after = report_gaps(c);
+  return {.gaps_before = before.total_gaps(), .gaps_after = after.total_gaps(), .missing_before = before.total_missing(),
+          .missing_after = after.total_missing(), .spikes = spikes};
+}
+
+} // namespace
+
+void run_filter(const filter_args& o) {
+  if (const batch_request batch{"filter", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite}; is_batch(batch)) {
+    check_filter_options(o);
+    run_batch(batch, [&o](const std::string& in, const std::string& out, std::ostream& log) {
+      return filter_take(o, in, out, log, true);
+    });
+    return;
+  }
+  if (o.out.empty()) throw usage_error("OUT is required (the file to write)");
+  filter_take(o, o.in, o.out, std::cout, false);
 }
 
 } // namespace gapless::cli

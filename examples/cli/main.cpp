@@ -107,6 +107,18 @@ void add_convert(CLI::App& app) {
 
 void add_boundary_options(CLI::App& sub, boundary_settings& s);
 
+/// Registers -o/--output, --jobs, --report and --overwrite, the folder form (clean, fill, filter).
+void add_batch_options(CLI::App& sub, batch_settings& b) {
+  sub.add_option("-o,--output", b.output_dir,
+                 "With a folder IN: the folder that gets one output per take, of the same name, and its log NAME.log "
+                 "(created if missing; not IN)");
+  sub.add_option("--jobs", b.jobs, "With a folder IN: files processed at once, on their own threads (0: the machine's "
+                                   "cores; default 1)")
+      ->check(whole_number("", 0, 1024));
+  sub.add_option("--report", b.report, "With a folder IN: also write the summary as JSON to this file");
+  sub.add_flag("--overwrite", b.overwrite, "With a folder IN: replace outputs and logs already in OUTDIR (else refused)");
+}
+
 void add_trim(CLI::App& app) {
   auto o = std::make_shared<trim_args>();
   auto* sub = app.add_subcommand("trim", "Cut a take to a range of its frames, or to its sign; analog data and events go with "
@@ -187,9 +199,12 @@ void add_fill(CLI::App& app) {
       ->check(whole_number("frames", 0))
       ->capture_default_str();
   sub->add_flag("--dry-run", o->dry_run, "Say what would be filled (with --list: every gap) and write nothing; OUT may be left out");
-  sub->add_option("IN", o->in, "C3D file to read (IN@FIRST:LAST: only those frames)")->required();
+  sub->add_option("IN", o->in, "C3D file to read (IN@FIRST:LAST: only those frames), or a folder: every *.c3d in it, with -o OUTDIR")
+      ->required();
   sub->add_option("OUT", o->out, "C3D file to write (never the input)");
-  sub->footer("Examples:\n  gapless fill --method pchip raw.c3d filled.c3d\n  gapless fill --method auto --dry-run --list raw.c3d");
+  add_batch_options(*sub, o->batch);
+  sub->footer("Examples:\n  gapless fill --method pchip raw.c3d filled.c3d\n  gapless fill --method auto --dry-run --list raw.c3d\n"
+              "  gapless fill --method auto takes -o filled --jobs 2     # every takes/*.c3d into filled/ (docs/howto/batch.md)");
   sub->callback([o] { run_fill(*o); });
 }
 
@@ -209,8 +224,11 @@ void add_filter(CLI::App& app) {
   sub->add_flag("--auto-cutoff", o->auto_cutoff, "Choose the low-pass cutoff per marker by residual analysis (Winter)");
   sub->add_flag("--bridge", o->bridge, "Fill gaps of up to 60 frames before filtering and put them back after");
   sub->add_option("--threads", o->threads, "Threads to share the markers among")->check(whole_number("threads", 1, 64))->capture_default_str();
-  sub->add_option("IN", o->in, "C3D file to read")->required();
-  sub->add_option("OUT", o->out, "C3D file to write (never the input)")->required();
+  sub->add_option("IN", o->in, "C3D file to read, or a folder: every *.c3d in it, with -o OUTDIR")->required();
+  sub->add_option("OUT", o->out, "C3D file to write (never the input)");
+  add_batch_options(*sub, o->batch);
+  sub->footer("Examples:\n  gapless filter --despike --lowpass 6 raw.c3d smooth.c3d\n"
+              "  gapless filter --despike --lowpass 6 takes -o smooth --jobs 0   # every takes/*.c3d, on every core");
   sub->callback([o] { run_filter(*o); });
 }
 
@@ -220,8 +238,11 @@ void add_clean(CLI::App& app) {
       "clean", "Repair a raw recording: relabel, fill, despike, low-pass, virtual markers, floor and heading");
   sub->add_option("--config", o->config, "JSON file of options (see --print-config for every option and its default)");
   sub->add_flag("--print-config", o->print_config, "Print the default configuration and exit");
-  sub->add_option("IN", o->in, "C3D file to read");
+  sub->add_option("IN", o->in, "C3D file to read, or a folder: every *.c3d in it, with -o OUTDIR");
   sub->add_option("OUT", o->out, "C3D file to write (never the input)");
+  add_batch_options(*sub, o->batch);
+  sub->footer("Examples:\n  gapless clean --config repair.json raw.c3d clean.c3d\n"
+              "  gapless clean --config repair.json takes -o clean --jobs 2 --report clean/report.json");
   sub->callback([o] { run_clean(*o); });
 }
 

@@ -165,13 +165,8 @@ all_signs find_all_signs(const clip<Real>& take, const all_signs_options& o = {}
   const detail::speed_thresholds thresholds = detail::movement_thresholds(out.peak_speed_mm_s, o.boundaries);
   const double high = thresholds.high, low = thresholds.low;
   auto speed = [&](index_type r) { return std::isfinite(s[std::size_t(r)]) ? s[std::size_t(r)] : 0.0; };
-
-  index_type first_fast = -1, last_fast = -1;
-  for (index_type r = 0; r < n; ++r)
-    if (speed(r) > high) {
-      if (first_fast < 0) first_fast = r;
-      last_fast = r;
-    }
+  const auto fast = detail::fast_rows(s, high);
+  const index_type first_fast = fast.first, last_fast = fast.second; // named: lambdas capture them
   if (first_fast < 0) {
     out.notes.push_back("no movement: the hands' speed never exceeds " + detail::fixed(high) + " mm/s; no sign");
     return out;

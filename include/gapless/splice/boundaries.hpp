@@ -195,6 +195,18 @@ inline speed_thresholds movement_thresholds(double peak, const boundary_options&
   return {std::max(o.start_fraction * peak, o.min_speed_mm_s), std::max(o.stop_fraction * peak, 0.5 * o.min_speed_mm_s)};
 }
 
+/// The first and last rows where the speed `s` exceeds `high` (NaN rows never do); −1, −1 when
+/// none does.
+inline std::pair<index_type, index_type> fast_rows(std::span<const double> s, double high) {
+  index_type first = -1, last = -1;
+  for (index_type r = 0; r < static_cast<index_type>(s.size()); ++r)
+    if (std::isfinite(s[std::size_t(r)]) && s[std::size_t(r)] > high) {
+      if (first < 0) first = r;
+      last = r;
+    }
+  return {first, last};
+}
+
 } // namespace detail
 
 /// The default rule: the sign is the stretch between the end of the lift out of rest and the
@@ -307,12 +319,8 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const Rule& rule, c
   const detail::speed_thresholds thresholds = detail::movement_thresholds(peak, o);
   const double high = thresholds.high, low = thresholds.low;
   auto speed = [&](index_type r) { return std::isfinite(s[std::size_t(r)]) ? s[std::size_t(r)] : 0.0; };
-  index_type first_fast = -1, last_fast = -1;
-  for (index_type r = 0; r < n; ++r)
-    if (speed(r) > high) {
-      if (first_fast < 0) first_fast = r;
-      last_fast = r;
-    }
+  const auto fast = detail::fast_rows(s, high);
+  const index_type first_fast = fast.first, last_fast = fast.second; // named: lambdas capture them
   if (first_fast < 0) {
     out.rule = "none";
     out.notes.push_back("no movement: the hands' speed never exceeds " + detail::fixed(high) +
