@@ -185,7 +185,7 @@ fails_with "fill without OUT and without --dry-run is refused" "OUT is required"
 
 # --- events ------------------------------------------------------------------------------
 check "splice writes its signs and transitions as C3D events an independent reader reads back" bash -c \
-  "'$gapless' splice '$s/cat.c3d' '$s/black.c3d' '$s/pretty.c3d' -o '$work/cbp.c3d' --annotations '$work/cbp.json' >/dev/null &&
+  "'$gapless' splice --method linear '$s/cat.c3d' '$s/black.c3d' '$s/pretty.c3d' -o '$work/cbp.c3d' --annotations '$work/cbp.json' >/dev/null &&
    $py '$events_py' '$work/cbp.c3d' > '$work/cbp.events.json' &&
    $py -c 'import json
 e=json.load(open(\"$work/cbp.events.json\"))[\"events\"]; a=json.load(open(\"$work/cbp.json\"))
@@ -203,7 +203,7 @@ d=json.load(sys.stdin); ind=json.load(open(\"$work/cbp.events.json\"))[\"events\
 assert [(x[\"frame\"], x[\"label\"], x[\"context\"], x[\"description\"]) for x in d[\"events\"]]==[(x[\"frame\"], x[\"label\"], x[\"context\"], x[\"description\"]) for x in ind], d[\"events\"]' &&
    '$gapless' info '$work/cbp.c3d' | grep -q '^events:   7$'"
 check "splice keeps a take's own events at their new frames and says which it leaves out" bash -c \
-  "'$gapless' splice '$work/cbp.c3d' '$s/cat.c3d' --range 60:345 --range 100:250 --hands RHAND,LHAND -o '$work/again.c3d' > '$work/again.txt' &&
+  "'$gapless' splice --method linear '$work/cbp.c3d' '$s/cat.c3d' --range 60:345 --range 100:250 --hands RHAND,LHAND -o '$work/again.c3d' > '$work/again.txt' &&
    grep -q 'cbp.c3d: 6 of its 7 events kept at their new frames; left out, their frames are not in the sentence: cat at frame 1' '$work/again.txt' &&
    $py '$events_py' '$work/again.c3d' | $py -c 'import json,sys
 e=json.load(sys.stdin)[\"events\"]; b=[x for x in e if x[\"label\"]==\"black\"]
@@ -251,7 +251,7 @@ for f, c in ((\"info\", \"info\"), (\"seg\", \"segment\"), (\"cmp\", \"compare\"
   d=json.load(open(\"$work/%s.json\" % f)); assert (d[\"schema\"], d[\"schema_version\"], d[\"command\"])==(\"gapless-report\", 1, c), d
 assert json.load(open(\"$work/seg.json\"))[\"first_frame\"] > 1'"
 check "splice --json: the report alone on stdout (the log on stderr), with its parts and events" bash -c \
-  "'$gapless' splice --json '$s/cat.c3d' '$s/black.c3d' -o '$work/sj.c3d' 2>'$work/sj.log' | $py -c 'import json,sys
+  "'$gapless' splice --method linear --json '$s/cat.c3d' '$s/black.c3d' -o '$work/sj.c3d' 2>'$work/sj.log' | $py -c 'import json,sys
 d=json.load(sys.stdin); assert d[\"command\"]==\"splice\" and d[\"output\"].endswith(\"sj.c3d\"), d
 assert [p[\"kind\"] for p in d[\"parts\"]]==[\"sign\", \"transition\", \"sign\"] and [e[\"label\"] for e in d[\"events\"]]==[\"cat\", \"Transition start\", \"Transition end\", \"black\"], d
 assert d[\"frames\"]==d[\"parts\"][-1][\"last_frame\"] and \"sources\" not in d' && grep -q '^wrote .*sj.c3d' '$work/sj.log'"
