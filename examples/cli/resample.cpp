@@ -121,25 +121,24 @@ void run_resample(const resample_args& o) {
   // Header events count from the first frame stored, which moved.
   const double shift = seconds_of_first(out) - t0;
   for (auto& e : rec.events) e.time_seconds = static_cast<float>(std::max(0.0, double(e.time_seconds) - shift));
+  // The analog data start at the first point frame's time: kept only when that did not move.
+  keep_analog = keep_analog && std::abs(shift) <= 1e-9;
+  const Eigen::Index analog_channels = rec.analog.cols();
+  // The recording as read (labels, descriptions, parameters, events), with the new points.
   auto written = recording_of(std::move(out));
-  written.labels = rec.labels;
-  written.descriptions = rec.descriptions;
-  written.groups = rec.groups;
-  written.parameters = rec.parameters;
-  written.events = rec.events;
+  written.labels = std::move(rec.labels);
+  written.descriptions = std::move(rec.descriptions);
+  written.groups = std::move(rec.groups);
+  written.parameters = std::move(rec.parameters);
+  written.events = std::move(rec.events);
   written.units = rec.units;
   if (keep_analog) {
     written.analog_per_frame = static_cast<int>(std::round(per_frame));
     written.analog = rec.analog.topRows(count * written.analog_per_frame);
-    // The analog data start at the first point frame's time: kept only when that did not move.
-    if (std::abs(shift) > 1e-9) {
-      written.analog.resize(0, 0);
-      keep_analog = false;
-    }
   }
-  if (!keep_analog && rec.analog.cols() > 0) {
+  if (!keep_analog && analog_channels > 0) {
     c3d::set_parameter(written, c3d::parameter::from_integers("ANALOG", "USED", {0}, {}));
-    std::cout << "analog: not written (" << rec.analog.cols() << " channels at " << number_text(analog_rate)
+    std::cout << "analog: not written (" << analog_channels << " channels at " << number_text(analog_rate)
               << " Hz): their rate is not a whole multiple of " << number_text(to) << " Hz, or the first frame's time moved\n";
   }
   save(written, o.in, o.out);
