@@ -60,6 +60,29 @@ struct error_stats {
 
 } // namespace
 
+TEST_CASE_TEMPLATE("find_sign_boundaries: each isolated take of the signer, with jitter, cut within 0.1 s of the truth",
+                   Real, float, double) {
+  // 0.5 mm of jitter ripples the hands' speed by some 30 mm/s; a walk to the speed minimum
+  // that stopped at the first ripple began half of these signs some 40 frames early.
+  error_stats begins, ends;
+  for (unsigned seed = 1; seed <= 4; ++seed)
+    for (const auto& entry : synth::vocabulary()) {
+      const auto t = synth::perform({entry.name}, 100 * seed, {}, clean_enough());
+      const auto truth = true_signs(t);
+      REQUIRE(truth.size() == 1);
+      const auto b = splice::find_sign_boundaries(as<Real>(t.raw));
+      CAPTURE(t.name);
+      CAPTURE(seed);
+      CHECK(std::abs(b.begin - truth[0].first) <= 10);
+      CHECK(std::abs(b.end - truth[0].second) <= 10);
+      begins.add(b.begin - truth[0].first);
+      ends.add(b.end - truth[0].second);
+    }
+  MESSAGE("begin: mean ", begins.mean(), " frames, max ", begins.max, "; end: mean ", ends.mean(), " frames, max ", ends.max);
+  CHECK(begins.mean() <= 2);
+  CHECK(ends.mean() <= 2);
+}
+
 TEST_CASE_TEMPLATE("find_all_signs: isolated takes joined end to end, a rest between the signs", Real, float, double) {
   const auto& vocabulary = synth::vocabulary();
   error_stats vs_isolated, vs_truth;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,15 @@ struct take_path {
   std::optional<long> first, last; ///< the range's ends as given (none: the file's own)
   bool ranged() const noexcept { return first || last; }
 };
+
+/// The ends of a range FIRST:LAST of frame numbers, either left out (none: the take's own).
+struct frame_range {
+  std::optional<long> first, last;
+};
+
+/// Parses [FIRST]:[LAST] (whole numbers ≥ 0); a usage_error starting with `what` for anything
+/// else, or FIRST after LAST. The one parser of `FILE@FIRST:LAST` and of `--range`.
+frame_range parse_frame_range(std::string_view range, const std::string& what);
 
 /// Splits a command-line take into its file and range; a usage_error for a range that is not
 /// [FIRST]:[LAST] of whole numbers ≥ 0, or FIRST after LAST.

@@ -13,38 +13,38 @@
 
 namespace gapless::cli {
 
-namespace {
-
-/// A whole number ≥ 0 of a range's end ("" gives none).
-std::optional<long> range_end(std::string_view text, const std::string& argument) {
-  if (text.empty()) return std::nullopt;
-  long v = 0;
-  const auto [ptr, error] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (error != std::errc() || ptr != text.data() + text.size() || v < 0)
-    throw usage_error("\"" + argument + "\": the range after '@' must be FIRST:LAST, whole frame numbers ≥ 0 (either may be "
-                      "left out), got \"" + std::string(text) + "\"");
-  return v;
+frame_range parse_frame_range(std::string_view range, const std::string& what) {
+  const auto end_of = [&](std::string_view text) -> std::optional<long> {
+    if (text.empty()) return std::nullopt;
+    long v = 0;
+    const auto [ptr, error] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (error != std::errc() || ptr != text.data() + text.size() || v < 0)
+      throw usage_error(what + " is not FIRST:LAST (the file's frame numbers, whole numbers ≥ 0, either may be left out, "
+                               "e.g. 100:250 or 100:), got \"" + std::string(text) + "\"");
+    return v;
+  };
+  const auto colon = range.find(':');
+  if (colon == std::string_view::npos)
+    throw usage_error(what + " is not FIRST:LAST (the file's frame numbers, either may be left out, e.g. 100:250 or 100:)");
+  frame_range out{end_of(range.substr(0, colon)), end_of(range.substr(colon + 1))};
+  if (out.first && out.last && *out.first > *out.last)
+    throw usage_error(what + " is reversed: the first frame " + std::to_string(*out.first) + " is after the last " +
+                      std::to_string(*out.last) + " (write " + std::to_string(*out.last) + ":" +
+                      std::to_string(*out.first) + ")");
+  return out;
 }
-
-} // namespace
 
 take_path parse_take_path(const std::string& argument) {
   std::error_code ec;
   const auto at = argument.rfind('@');
   if (at == std::string::npos || std::filesystem::exists(argument, ec)) return {argument, {}, {}};
   const std::string_view range = std::string_view(argument).substr(at + 1);
-  const auto colon = range.find(':');
-  if (colon == std::string_view::npos) {
-    // "take@home.c3d" that does not exist is a missing file, not a range.
-    if (range.empty() || range.find_first_not_of("0123456789") != std::string_view::npos) return {argument, {}, {}};
-    throw usage_error("\"" + argument + "\": the range after '@' must be FIRST:LAST (the file's frame numbers), got \"" +
-                      std::string(range) + "\"");
-  }
-  take_path out{argument.substr(0, at), range_end(range.substr(0, colon), argument), range_end(range.substr(colon + 1), argument)};
-  if (out.first && out.last && *out.first > *out.last)
-    throw usage_error("\"" + argument + "\": the range's first frame " + std::to_string(*out.first) + " is after its last " +
-                      std::to_string(*out.last));
-  return out;
+  // "take@home.c3d" that does not exist is a missing file, not a range.
+  if (range.find(':') == std::string_view::npos &&
+      (range.empty() || range.find_first_not_of("0123456789") != std::string_view::npos))
+    return {argument, {}, {}};
+  const frame_range r = parse_frame_range(range, "\"" + argument + "\": the range after '@'");
+  return {argument.substr(0, at), r.first, r.last};
 }
 
 std::string file_of(const std::string& argument) { return argument.empty() ? argument : parse_take_path(argument).file; }

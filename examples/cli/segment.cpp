@@ -4,14 +4,12 @@
 // — where the sign (or, with --all, every sign) starts and ends in a take, and why;
 // gapless split IN.c3d -o DIR — one take per sign.
 #include <algorithm>
-#include <charconv>
 #include <filesystem>
 #include <sstream>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <string>
-#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -85,25 +83,13 @@ std::vector<sentence_part> read_sentence_parts(const std::string& path, const cl
 }
 
 std::pair<index_type, index_type> rows_of_range(const std::string& range, const clip<double>& take) {
-  // Two whole numbers around one ':', nothing else ("1:2:3", "1:2x" and "1:" are refused).
-  const auto colon = range.find(':');
-  long first = 0, last = 0;
-  const auto whole = [](std::string_view text, long& value) {
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    return !text.empty() && error == std::errc() && end == text.data() + text.size();
-  };
-  if (colon == std::string::npos || !whole(std::string_view(range).substr(0, colon), first) ||
-      !whole(std::string_view(range).substr(colon + 1), last))
-    throw usage_error("--range \"" + range + "\" is not FIRST:LAST (two frame numbers of the file, e.g. 100:250)");
-  if (first > last)
-    throw usage_error("--range " + range + " is reversed: the first frame " + std::to_string(first) +
-                      " comes after the last " + std::to_string(last) + " (write " + std::to_string(last) + ":" +
-                      std::to_string(first) + ")");
-  const long begin = first - take.first_frame(), end = last - take.first_frame() + 1;
-  if (begin < 0 || end > take.frames() || begin >= end)
-    throw usage_error("--range " + range + " is outside the take's frames " + std::to_string(take.first_frame()) + ":" +
-                      std::to_string(take.frame_number(take.frames() - 1)));
-  return {begin, end};
+  const frame_range r = parse_frame_range(range, "--range " + range);
+  const long first_frame = take.first_frame(), last_frame = take.frame_number(take.frames() - 1);
+  const long first = r.first.value_or(first_frame), last = r.last.value_or(last_frame);
+  if (take.frames() == 0 || first < first_frame || last > last_frame || first > last)
+    throw usage_error("--range " + range + " is outside the take's frames " + std::to_string(first_frame) + ":" +
+                      std::to_string(last_frame));
+  return {first - first_frame, last - first_frame + 1};
 }
 
 axis axis_named(const std::string& name) { return name == "x" ? axis::x : name == "y" ? axis::y : axis::z; }

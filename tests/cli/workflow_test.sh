@@ -22,8 +22,8 @@ check "a range may leave out either end" bash -c \
    '$gapless' info --json '$s/cat.c3d@:10' 2>/dev/null | $py -c 'import json,sys; d=json.load(sys.stdin); assert (d[\"first_frame\"], d[\"frames\"])==(1, 10), d'"
 fails_with "a range outside the file names the frames it has" 'frames 1:5000 are not inside .*cat.c3d.s frames 1:' \
   "$gapless" info "$s/cat.c3d@1:5000"
-fails_with "a reversed range is refused" "the range's first frame 200 is after its last 100" "$gapless" info "$s/cat.c3d@200:100"
-fails_with "a range that is not numbers is refused" "must be FIRST:LAST, whole frame numbers" "$gapless" info "$s/cat.c3d@a:b"
+fails_with "a reversed range is refused" "is reversed: the first frame 200 is after the last 100" "$gapless" info "$s/cat.c3d@200:100"
+fails_with "a range that is not numbers is refused" "is not FIRST:LAST (the file.s frame numbers, whole numbers" "$gapless" info "$s/cat.c3d@a:b"
 fails_with "a missing file with a range is a missing file" 'cannot read ".*absent.c3d": no such file' "$gapless" info "$s/absent.c3d@1:10"
 check "a file whose name holds '@' is that file" bash -c \
   "cp '$s/cat.c3d' '$work/take@1:2.c3d' && '$gapless' info --json '$work/take@1:2.c3d' | $py -c 'import json,sys; assert json.load(sys.stdin)[\"first_frame\"]==1'"
@@ -203,7 +203,7 @@ d=json.load(sys.stdin); ind=json.load(open(\"$work/cbp.events.json\"))[\"events\
 assert [(x[\"frame\"], x[\"label\"], x[\"context\"], x[\"description\"]) for x in d[\"events\"]]==[(x[\"frame\"], x[\"label\"], x[\"context\"], x[\"description\"]) for x in ind], d[\"events\"]' &&
    '$gapless' info '$work/cbp.c3d' | grep -q '^events:   7$'"
 check "splice keeps a take's own events at their new frames and says which it leaves out" bash -c \
-  "'$gapless' splice --method linear '$work/cbp.c3d' '$s/cat.c3d' --range 60:345 --range 100:250 --hands RHAND,LHAND -o '$work/again.c3d' > '$work/again.txt' &&
+  "'$gapless' splice --method linear '$work/cbp.c3d' '$s/cat.c3d' --range 60: --range 100:250 --hands RHAND,LHAND -o '$work/again.c3d' > '$work/again.txt' &&
    grep -q 'cbp.c3d: 6 of its 7 events kept at their new frames; left out, their frames are not in the sentence: cat at frame 1' '$work/again.txt' &&
    $py '$events_py' '$work/again.c3d' | $py -c 'import json,sys
 e=json.load(sys.stdin)[\"events\"]; b=[x for x in e if x[\"label\"]==\"black\"]

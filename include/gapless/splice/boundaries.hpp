@@ -62,6 +62,7 @@ struct boundary_context {
   index_type onset = 0, offset = 0; ///< the movement: rows [onset, offset], both included
   double rest_height_mm = 0;        ///< median height outside the movement
   double lift_mm = 0;               ///< the highest rise above rest during the movement
+  double peak_speed_mm_s = 0;       ///< the highest speed in the take
   const boundary_options& options;
 };
 
@@ -97,14 +98,25 @@ namespace detail {
 
 inline std::string frame_text(long frame) { return "frame " + std::to_string(frame); }
 
-/// From `from`, walks in direction `step` (±1) through a rise, if any, then down the fall to
-/// the local minimum of `s`; stops at `limit`.
-inline index_type walk_to_minimum(std::span<const double> s, index_type from, index_type limit, index_type step) {
+/// From `from`, walks in direction `step` (±1) over a rise, if any, then down the fall to the
+/// lowest point of `s` before it rises again; stops at `limit` or a NaN. A rise or a fall
+/// counts only once it exceeds `tolerance`, so the ripples marker jitter puts on a hand's
+/// speed neither end the climb nor the fall early.
+inline index_type walk_to_minimum(std::span<const double> s, index_type from, index_type limit, index_type step,
+                                  double tolerance) {
   auto at = [&](index_type r) { return s[static_cast<std::size_t>(r)]; };
   index_type r = from;
-  while (r != limit && at(r + step) > at(r)) r += step;
-  while (r != limit && at(r + step) <= at(r)) r += step;
-  return r;
+  double high = at(r);
+  while (r != limit && std::isfinite(at(r + step)) && at(r + step) > high - tolerance) {
+    r += step;
+    high = std::max(high, at(r));
+  }
+  index_type lowest = r;
+  while (r != limit && std::isfinite(at(r + step)) && at(r + step) <= at(lowest) + tolerance) {
+    r += step;
+    if (at(r) <= at(lowest)) lowest = r;
+  }
+  return lowest;
 }
 
 /// The whole movement as the sign, with the reason.
@@ -217,6 +229,9 @@ struct speed_minima {
   /// The hands are in signing space when lifted at least this fraction of their highest
   /// lift above the rest height.
   double space_fraction = 0.3;
+  /// A rise or fall of the speed smaller than this fraction of its peak is a ripple (marker
+  /// jitter), not the end of the lift or the start of the drop.
+  double ripple_fraction = 0.05;
 
   template <std::floating_point Real>
   boundary_cut cut(const boundary_context<Real>& c) const {
@@ -226,8 +241,9 @@ struct speed_minima {
     const auto [first_in, last_in] = *in;
     boundary_cut out{0, 0, {"hands " + detail::lifted_text(c, space_fraction) + " from " +
                             detail::rows_text(c, first_in, last_in)}};
-    const index_type begin = detail::walk_to_minimum(c.speed, first_in, last_in, +1);
-    const index_type last = detail::walk_to_minimum(c.speed, last_in, begin, -1);
+    const double tolerance = ripple_fraction * c.peak_speed_mm_s;
+    const index_type begin = detail::walk_to_minimum(c.speed, first_in, last_in, +1, tolerance);
+    const index_type last = detail::walk_to_minimum(c.speed, last_in, begin, -1, tolerance);
     if (last - begin + 1 < std::max<index_type>(3, static_cast<index_type>(std::lround(0.1 * c.take.rate())))) {
       // No stillness inside the signing space to end the lift at (one sweep up and down, as
       // in a jump): the sign is the whole time in signing space.
@@ -347,7 +363,7 @@ sign_boundaries find_sign_boundaries(const clip<Real>& take, const Rule& rule, c
     if (std::isfinite(h[std::size_t(r)])) lift = std::max(lift, h[std::size_t(r)] - out.rest_height_mm);
   out.peak_lift_mm = lift;
 
-  const boundary_context<Real> context{take, hands, s, h, onset, offset, out.rest_height_mm, lift, o};
+  const boundary_context<Real> context{take, hands, s, h, onset, offset, out.rest_height_mm, lift, peak, o};
   boundary_cut cut = rule.cut(context);
   expects(onset <= cut.begin && cut.begin < cut.end && cut.end <= offset + 1, [&] {
     return "find_sign_boundaries: rule \"" + std::string(std::string_view(rule.name)) + "\" cut rows [" +
