@@ -232,11 +232,15 @@ bool is_batch(const batch_request& r) {
   } catch (const usage_error&) {
     // A malformed range: the single-file command says so in its own order.
   }
-  if (!file.empty() && fs::is_directory(file, ec)) return true;
+  if (!file.empty() && fs::is_directory(file, ec)) {
+    if (r.json)
+      throw usage_error("--json prints one take's report; for the folder \"" + file +
+                        "\" give --report FILE.json (the batch's summary) and find each take's log in OUTDIR");
+    return true;
+  }
   std::vector<std::string> given;
   if (!r.output.empty()) given.emplace_back("-o/--output");
   if (r.jobs) given.emplace_back("--jobs");
-  if (!r.report.empty()) given.emplace_back("--report");
   if (r.overwrite) given.emplace_back("--overwrite");
   if (given.empty()) return false;
   if (!file.empty() && !fs::exists(file, ec)) throw usage_error("cannot read \"" + file + "\": no such file or folder");

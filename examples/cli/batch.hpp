@@ -24,6 +24,7 @@ struct batch_request {
   std::string report;           ///< --report FILE.json ("" for none)
   std::optional<unsigned> jobs; ///< --jobs N (0: the machine's cores; not given: 1)
   bool overwrite = false;       ///< --overwrite: replace outputs and logs already in OUTDIR
+  bool json = false;            ///< --json: one take's report on stdout (refused with a folder IN)
 };
 
 /// The numbers one file's run gives the summary (gaps as `report_gaps` counts them).
@@ -37,9 +38,9 @@ struct take_numbers {
 /// single-file command prints; throws on failure (the message is the file's error).
 using take_work = std::function<take_numbers(const std::string& in, const std::string& out, std::ostream& log)>;
 
-/// True when the request is the folder form: IN is an existing folder. With a file IN it
-/// refuses the folder options (-o, --jobs, --report, --overwrite) in words, so the
-/// single-file command then runs exactly as it always has.
+/// True when the request is the folder form: IN is an existing folder (where --json is
+/// refused: a batch's report is --report). With a file IN it refuses the folder options (-o,
+/// --jobs, --overwrite) in words, so the single-file command then runs exactly as it always has.
 bool is_batch(const batch_request& r);
 
 /// Reads a take of a batch as `load` does (its checks, the reader's note of renamed labels),

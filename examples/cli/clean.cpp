@@ -30,6 +30,7 @@
 #include "json_text.hpp"
 #include "methods.hpp"
 #include "skeleton_solve.hpp"
+#include "take_report.hpp"
 
 namespace gapless::cli {
 
@@ -87,7 +88,7 @@ json clean_config(const json& user) {
   return merged(default_clean_config(), user, "");
 }
 
-c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostream& log) {
+c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostream& log, take_report* details) {
   clip<double>& c = rec.points;
   check_clean_config(config, c.rate());
   changed_samples changed(c); // for the residual words
@@ -96,8 +97,9 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
        << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
 
   // A relabelling stage's changes, one line each, and its clip taken over.
-  const auto relabelled = [&](const char* stage, markers::relabel_result<double> result) {
-    log << stage << ' ' << result.report.changes.size() << " changes\n";
+  const auto relabelled = [&](const std::string& stage, markers::relabel_result<double> result) {
+    log << '[' << stage << "] " << result.report.changes.size() << " changes\n";
+    if (details) details->add(stage, result.report, c);
     for (const auto& ch : result.report.changes)
       log << "  " << (ch.what == markers::label_change::kind::swap ? "swapped " : "removed ") << ch.marker
           << (ch.what == markers::label_change::kind::swap ? " <-> " : " (sat on ") << ch.other
@@ -113,7 +115,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
                                      .noise_factor = get<double>(r, "noise_factor", "relabel"),
                                      .duplicate_fraction = get<double>(r, "duplicate_fraction", "relabel"),
                                      .duplicate_mm = get<double>(r, "duplicate_mm", "relabel")};
-    relabelled("[relabel]", markers::repair_labels(c, o));
+    relabelled("relabel", markers::repair_labels(c, o));
   }
   // The skeleton: calibrated to the take as relabelled so far; it decides the swaps hidden in
   // gaps (skeleton::repair_labels) and knows the bones every fill must keep.
@@ -130,8 +132,11 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     auto calibration = calibrate_take(t, c, -1);
     log << "[skeleton] " << t.name << " calibrated: " << calibration.skeleton.joints.size() << " joints, marker RMS "
         << std::fixed << std::setprecision(2) << calibration.rms_mm << " mm" << std::defaultfloat << std::setprecision(6) << '\n';
+    if (details)
+      details->add("skeleton", t.name + " calibrated to the take",
+                   {{"joints", double(calibration.skeleton.joints.size())}, {"marker_rms_mm", calibration.rms_mm}});
     body = std::move(calibration.skeleton);
-    if (get<bool>(sk, "relabel", "skeleton")) relabelled("[relabel by skeleton]", skeleton::repair_labels(*body, c));
+    if (get<bool>(sk, "relabel", "skeleton")) relabelled("relabel by skeleton", skeleton::repair_labels(*body, c));
   }
   if (const auto& f = config["fill"]; get<bool>(f, "enabled", "fill")) {
     const auto edges = get<std::string>(f, "edges", "fill");
@@ -145,6 +150,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
                                                             : fill_named(method, donors, c, o);
     log << "[fill] ";
     print_fill_report(log, c, result.report, false);
+    if (details) details->add("fill", result.report, c);
     changed.note(c, result.clip);
     c = std::move(result.clip);
   }
@@ -159,6 +165,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
       throw usage_error("config: \"despike.method\" must be hampel or local-cubic, got \"" + method + "\"");
     log << "[despike] " << result.report.filter << ": replaced " << result.report.replaced.size() << " samples"
         << left_alone_text(result.report.left_alone) << '\n';
+    if (details) details->add("despike", result.report, c);
     changed.note(c, result.clip);
     c = std::move(result.clip);
   }
@@ -169,6 +176,7 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     log << "[lowpass] " << cutoff << " Hz Butterworth, zero phase: " << result.report.filtered_runs << " runs filtered, "
          << result.report.skipped.size() << " too short, left as they were" << left_alone_text(result.report.left_alone)
          << '\n';
+    if (details) details->add("lowpass", result.report, c);
     changed.note(c, result.clip);
     c = std::move(result.clip);
   }
@@ -187,6 +195,9 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
     auto result = fill::add_virtual_marker(c, vm);
     log << "[virtual] " << vm.name << " from " << vm.donors.size() << " donors: " << result.report.missing_rows
          << " frames without donors\n";
+    if (details)
+      details->add("virtual", vm.name + " from " + std::to_string(vm.donors.size()) + " donors",
+                   {{"frames_without_donors", double(result.report.missing_rows)}});
     changed.note(c, result.clip);
     c = std::move(result.clip);
   }
@@ -215,6 +226,9 @@ c3d::recording clean_recording(c3d::recording rec, const json& config, std::ostr
          << angle * 180 / std::numbers::pi << " deg; now floor 0, facing +y"
          << (rec.find_parameter("FORCE_PLATFORM", "CORNERS") ? "; force-plate corners moved with the markers" : "")
          << std::defaultfloat << std::setprecision(6) << left_alone_text(model_outputs(c)) << '\n';
+    if (details)
+      details->add("floor/heading", "moved to floor 0, facing +y",
+                   {{"floor_was_mm", z0}, {"heading_was_deg", angle * 180 / std::numbers::pi}});
   }
   // The virtual markers get labels, descriptions, residuals (0: processed) and empty masks.
   const auto added = c.markers() - static_cast<index_type>(rec.labels.size());
@@ -258,10 +272,11 @@ json read_clean_config(const std::string& path) {
 
 /// `gapless clean IN OUT` on one take with a checked configuration, its report to `log`; in
 /// a batch the reader's notes go to `log` too.
-take_numbers clean_take(const json& config, const std::string& in, const std::string& out, std::ostream& log, bool batch) {
+take_numbers clean_take(const json& config, const std::string& in, const std::string& out, std::ostream& log, bool batch,
+                        take_report* details = nullptr) {
   auto rec = batch ? load_into_log(in, log) : load(in);
   const auto before = report_gaps(rec.points);
-  const auto cleaned = clean_recording(std::move(rec), config, log);
+  const auto cleaned = clean_recording(std::move(rec), config, log, details);
   save(cleaned, in, out);
   log << "wrote " << out << '\n';
   const auto after = report_gaps(cleaned.points);
@@ -276,7 +291,7 @@ void run_clean(const clean_args& o) {
     std::cout << json_text(default_clean_config(), 2) << '\n';
     return;
   }
-  if (const batch_request batch{"clean", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite}; is_batch(batch)) {
+  if (const batch_request batch{"clean", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite, o.batch.json}; is_batch(batch)) {
     check_files({o.config}, {});
     const auto config = read_clean_config(o.config);
     run_batch(batch, [&config](const std::string& in, const std::string& out, std::ostream& log) {
@@ -286,8 +301,15 @@ void run_clean(const clean_args& o) {
     return;
   }
   if (o.in.empty() || o.out.empty()) throw usage_error("clean needs IN.c3d and OUT.c3d");
-  check_files({o.in, o.config}, {o.out});
-  clean_take(read_clean_config(o.config), o.in, o.out, std::cout, false);
+  check_files({o.in, o.config}, {o.out, o.batch.report});
+  const auto config = read_clean_config(o.config);
+  if (!o.batch.json && o.batch.report.empty()) {
+    clean_take(config, o.in, o.out, std::cout, false);
+    return;
+  }
+  take_report details;
+  const auto numbers = clean_take(config, o.in, o.out, o.batch.json ? std::cerr : std::cout, false, &details);
+  details.emit("clean", o.in, o.out, numbers, o.batch.json, o.batch.report);
 }
 
 } // namespace gapless::cli

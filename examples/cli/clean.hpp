@@ -11,6 +11,8 @@
 
 namespace gapless::cli {
 
+class take_report;
+
 /// Every option of `gapless clean`, with its default.
 nlohmann::json default_clean_config();
 
@@ -24,7 +26,9 @@ nlohmann::json clean_config(const nlohmann::json& user);
 void check_clean_config(const nlohmann::json& config, std::optional<double> rate_hz = std::nullopt);
 
 /// relabel → fill → despike → low-pass → virtual markers → floor and heading, as `config`
-/// (a full configuration, from clean_config) says; one report line per stage to `log`.
-c3d::recording clean_recording(c3d::recording rec, const nlohmann::json& config, std::ostream& log);
+/// (a full configuration, from clean_config) says; one report line per stage to `log`, and
+/// each stage's library report to `details` when given (--json, --report).
+c3d::recording clean_recording(c3d::recording rec, const nlohmann::json& config, std::ostream& log,
+                               take_report* details = nullptr);
 
 } // namespace gapless::cli

@@ -31,7 +31,8 @@ struct boundary_settings {
 
 /// The folder form of clean, fill and filter (batch.hpp, docs/howto/batch.md).
 struct batch_settings {
-  std::string output_dir, report; ///< -o/--output OUTDIR, --report FILE.json
+  std::string output_dir, report; ///< -o/--output OUTDIR, --report FILE.json (a folder's summary, or one take's report)
+  bool json = false;              ///< --json: one take's report on stdout, its log on stderr (reports.md)
   std::optional<unsigned> jobs;   ///< --jobs N (0: the machine's cores; not given: 1)
   bool overwrite = false;         ///< --overwrite: replace outputs and logs already in OUTDIR
 };

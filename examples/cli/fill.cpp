@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "methods.hpp"
 #include "skeleton_solve.hpp"
+#include "take_report.hpp"
 
 namespace gapless::cli {
 
@@ -24,9 +25,10 @@ void check_kinematic_template(const fill_args& o) {
     throw usage_error("--method kinematic needs --template NAME|FILE (the skeleton it fills from)");
 }
 
-/// `gapless fill IN OUT` on one take, its report to `log`; in a batch the reader's notes go
-/// to `log` too.
-take_numbers fill_take(const fill_args& o, const std::string& in, const std::string& out, std::ostream& log, bool batch) {
+/// `gapless fill IN OUT` on one take, its report to `log` (and to `details` when given); in a
+/// batch the reader's notes go to `log` too.
+take_numbers fill_take(const fill_args& o, const std::string& in, const std::string& out, std::ostream& log, bool batch,
+                       take_report* details = nullptr) {
   check_files({in}, {out});
   check_donor_count(o.method, split_names(o.donors));
   auto rec = batch ? load_into_log(in, log) : load(in);
@@ -45,10 +47,13 @@ take_numbers fill_take(const fill_args& o, const std::string& in, const std::str
     const auto t = choose_template(o.template_name, &rec.points, in);
     const auto calibration = calibrate_take(t, rec.points, -1);
     log << "skeleton: " << t.name << " calibrated to the take, marker RMS " << calibration.rms_mm << " mm\n";
+    if (details)
+      details->add("skeleton", t.name + " calibrated to the take", {{"marker_rms_mm", calibration.rms_mm}});
     result = fill_with_skeleton(o.method, donors, calibration.skeleton, rec.points, options);
   }
   log << "before: " << before.total_gaps() << " gaps, " << before.total_missing() << " missing marker-frames\n";
   print_fill_report(log, rec.points, result.report, o.list);
+  if (details) details->add("fill", result.report, rec.points);
   changed_samples changed(rec.points);
   changed.note(rec.points, result.clip);
   rec.points = std::move(result.clip);
@@ -70,7 +75,7 @@ take_numbers fill_take(const fill_args& o, const std::string& in, const std::str
 } // namespace
 
 void run_fill(const fill_args& o) {
-  if (const batch_request batch{"fill", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite}; is_batch(batch)) {
+  if (const batch_request batch{"fill", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite, o.batch.json}; is_batch(batch)) {
     if (o.dry_run) throw usage_error("--dry-run takes one file, not the folder \"" + o.in + "\"");
     check_donor_count(o.method, split_names(o.donors));
     check_kinematic_template(o);
@@ -80,7 +85,14 @@ void run_fill(const fill_args& o) {
     return;
   }
   if (o.out.empty() && !o.dry_run) throw usage_error("OUT is required (the file to write), unless --dry-run");
-  fill_take(o, o.in, o.out, std::cout, false);
+  check_files({o.in}, {o.out, o.batch.report});
+  if (!o.batch.json && o.batch.report.empty()) {
+    fill_take(o, o.in, o.out, std::cout, false);
+    return;
+  }
+  take_report details;
+  const auto numbers = fill_take(o, o.in, o.out, o.batch.json ? std::cerr : std::cout, false, &details);
+  details.emit(o.dry_run ? "fill --dry-run" : "fill", o.in, o.dry_run ? "" : o.out, numbers, o.batch.json, o.batch.report);
 }
 
 } // namespace gapless::cli

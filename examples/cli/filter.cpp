@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "filters.hpp"
 #include "methods.hpp"
+#include "take_report.hpp"
 
 namespace gapless::cli {
 
@@ -75,10 +76,10 @@ void check_filter_options(const filter_args& o) {
   if (!o.smooth.empty() && o.smooth != "gcv" && o.smooth != "mse") given_variance(o.smooth);
 }
 
-/// `gapless filter IN OUT` on one take, its report to `log`; in a batch the reader's notes go
-/// to `log` too.
+/// `gapless filter IN OUT` on one take, its report to `log` (and to `details` when given); in
+/// a batch the reader's notes go to `log` too.
 take_numbers filter_take(const filter_args& o, const std::string& in_file, const std::string& out_file, std::ostream& log,
-                         bool batch) {
+                         bool batch, take_report* details = nullptr) {
   check_files({in_file}, {out_file});
   check_filter_options(o);
   const auto settings = o.hampel.empty() ? filter::hampel_options{} : parse_hampel(o.hampel);
@@ -98,16 +99,17 @@ take_numbers filter_take(const filter_args& o, const std::string& in_file, const
     for (const auto& s : report.skipped) ++lines[static_cast<std::size_t>(s.marker_index)].skipped;
   };
 
-  const auto count_spikes = [&](filter::filter_result<double>&& result) {
+  const auto count_spikes = [&](const char* step, filter::filter_result<double>&& result) {
     for (const auto& r : result.report.replaced) ++lines[static_cast<std::size_t>(r.marker_index)].spikes;
     log << result.report.filter << ": replaced " << result.report.replaced.size() << " samples\n";
+    if (details) details->add(step, result.report, c);
     changed.note(c, result.clip);
     c = std::move(result.clip);
   };
   if (o.despike)
-    count_spikes(stage(c, [&](const clip<double>& in) { return remove_spikes(in, clip_options); }));
+    count_spikes("despike", stage(c, [&](const clip<double>& in) { return remove_spikes(in, clip_options); }));
   if (!o.hampel.empty()) {
-    count_spikes(stage(c, [&](const clip<double>& in) { return hampel(in, settings, clip_options); }));
+    count_spikes("hampel", stage(c, [&](const clip<double>& in) { return hampel(in, settings, clip_options); }));
   }
   const auto padding = padding_of(o.padding);
   if (o.lowpass) {
@@ -119,6 +121,7 @@ take_numbers filter_take(const filter_args& o, const std::string& in_file, const
       l.cutoff = s.str();
     }
     count_skipped(report);
+    if (details) details->add("lowpass", report, c);
     changed.note(c, out);
     c = std::move(out);
   } else if (o.auto_cutoff) {
@@ -151,6 +154,9 @@ take_numbers filter_take(const filter_args& o, const std::string& in_file, const
       lines[static_cast<std::size_t>(m)].cutoff = s.str();
       lines[static_cast<std::size_t>(m)].skipped += static_cast<index_type>(report.skipped.size());
     }
+    if (details)
+      details->add("auto-cutoff", "each marker low-passed at the cutoff of its residual analysis (Winter), on its longest "
+                                  "valid run; the cutoffs are in markers");
   } else if (!o.smooth.empty()) {
     filter::smoothing_spline<double>::options spline;
     if (o.smooth == "gcv") {
@@ -161,6 +167,8 @@ take_numbers filter_take(const filter_args& o, const std::string& in_file, const
       if (!estimate) throw usage_error("--smooth mse: no three consecutive valid samples to estimate the noise from");
       const double variance = *estimate;
       log << "noise variance estimated from second differences: " << variance << " mm^2\n";
+      if (details)
+        details->add("noise variance", "estimated from second differences, every channel pooled", {{"variance_mm2", variance}});
       spline.smoothing = filter::predicted_mse{.variance = variance};
     } else {
       spline.smoothing = filter::given_variance{.variance = given_variance(o.smooth)};
@@ -168,6 +176,7 @@ take_numbers filter_take(const filter_args& o, const std::string& in_file, const
     auto [out, report] = stage(c, [&](const clip<double>& in) { return filter::smooth(in, spline, clip_options); });
     for (auto& l : lines) l.cutoff = "spline (" + o.smooth + ")";
     count_skipped(report);
+    if (details) details->add("smooth", report, c);
     changed.note(c, out);
     c = std::move(out);
   }
@@ -181,6 +190,7 @@ take_numbers filter_take(const filter_args& o, const std::string& in_file, const
     const auto& l = lines[static_cast<std::size_t>(m)];
     log << std::left << std::setw(static_cast<int>(width)) << c.marker_name(m) << std::right << std::setw(8) << l.spikes
         << std::setw(16) << l.cutoff << std::setw(14) << l.skipped << '\n';
+    if (details) details->add_marker(c.marker_name(m), l.spikes, l.cutoff, l.skipped);
     spikes += l.spikes;
   }
   if (const auto outputs = model_outputs(c); !outputs.empty())
@@ -196,7 +206,7 @@ take_numbers filter_take(const filter_args& o, const std::string& in_file, const
 } // namespace
 
 void run_filter(const filter_args& o) {
-  if (const batch_request batch{"filter", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite}; is_batch(batch)) {
+  if (const batch_request batch{"filter", o.in, o.out, o.batch.output_dir, o.batch.report, o.batch.jobs, o.batch.overwrite, o.batch.json}; is_batch(batch)) {
     check_filter_options(o);
     run_batch(batch, [&o](const std::string& in, const std::string& out, std::ostream& log) {
       return filter_take(o, in, out, log, true);
@@ -204,7 +214,14 @@ void run_filter(const filter_args& o) {
     return;
   }
   if (o.out.empty()) throw usage_error("OUT is required (the file to write)");
-  filter_take(o, o.in, o.out, std::cout, false);
+  check_files({o.in}, {o.out, o.batch.report});
+  if (!o.batch.json && o.batch.report.empty()) {
+    filter_take(o, o.in, o.out, std::cout, false);
+    return;
+  }
+  take_report details;
+  const auto numbers = filter_take(o, o.in, o.out, o.batch.json ? std::cerr : std::cout, false, &details);
+  details.emit("filter", o.in, o.out, numbers, o.batch.json, o.batch.report);
 }
 
 } // namespace gapless::cli

@@ -107,7 +107,8 @@ void add_convert(CLI::App& app) {
 
 void add_boundary_options(CLI::App& sub, boundary_settings& s);
 
-/// Registers -o/--output, --jobs, --report and --overwrite, the folder form (clean, fill, filter).
+/// Registers -o/--output, --jobs and --overwrite, the folder form (clean, fill, filter), and
+/// --report and --json.
 void add_batch_options(CLI::App& sub, batch_settings& b) {
   sub.add_option("-o,--output", b.output_dir,
                  "With a folder IN: the folder that gets one output per take, of the same name, and its log NAME.log "
@@ -115,7 +116,9 @@ void add_batch_options(CLI::App& sub, batch_settings& b) {
   sub.add_option("--jobs", b.jobs, "With a folder IN: files processed at once, on their own threads (0: the machine's "
                                    "cores; default 1)")
       ->check(whole_number("", 0, 1024));
-  sub.add_option("--report", b.report, "With a folder IN: also write the summary as JSON to this file");
+  sub.add_option("--report", b.report, "Also write the JSON report to this file: the take's (docs/reference/reports.md), "
+                                       "or with a folder IN the batch's summary");
+  sub.add_flag("--json", b.json, "With one file: print the JSON report on stdout (the log goes to stderr)");
   sub.add_flag("--overwrite", b.overwrite, "With a folder IN: replace outputs and logs already in OUTDIR (else refused)");
 }
 

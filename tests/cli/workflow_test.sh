@@ -265,4 +265,48 @@ a=json.load(open(\"$work/cbp.events.json\"))[\"events\"]; b=json.load(sys.stdin)
 assert [(x[\"label\"], round(x[\"time_s\"], 4)) for x in a]==[(x[\"label\"], round(x[\"time_s\"], 4)) for x in b], (a, b)
 assert [2 * x[\"frame\"] - 1 for x in a]==[x[\"frame\"] for x in b], (a, b)'"
 
+# --- one take's JSON report: fill, filter, clean ----------------------------------------
+cat > "$work/take_report.py" <<'PY'
+import json, sys
+# take_report.py REPORT.json COMMAND INFO_OF_INPUT.json INFO_OF_OUTPUT.json|- STAGE,STAGE,...
+d = json.load(open(sys.argv[1]))
+assert (d["schema"], d["schema_version"], d["command"]) == ("gapless-report", 1, sys.argv[2]), d
+before = json.load(open(sys.argv[3]))
+assert (d["gaps_before"], d["missing_before"]) == (before["total_gaps"], before["total_missing_frames"]), d
+if sys.argv[4] != "-":
+    after = json.load(open(sys.argv[4]))
+    assert (d["gaps_after"], d["missing_after"]) == (after["total_gaps"], after["total_missing_frames"]), d
+assert [s["stage"] for s in d["stages"]] == sys.argv[5].split(","), [s["stage"] for s in d["stages"]]
+for s in d["stages"]:
+    if "gaps" in s:  # a fill: every gap of the take's markers, filled or left, with its frames
+        assert len(s["gaps"]) == s["filled_gaps"] + s["left_gaps"], s
+        assert sum(g["frames"] for g in s["gaps"] if g["outcome"] == "filled") == s["filled_frames"], s
+        for g in s["gaps"]:
+            assert g["last_frame"] - g["first_frame"] + 1 == g["frames"] and g["marker"] in g["description"], g
+    if "replaced" in s:
+        assert all(r["axis"] in "xyz" for r in s["replaced"]), s
+PY
+"$gapless" info --json "$s/cat.c3d" > "$work/cat.info.json"
+check "fill --json: the report alone on stdout, gap by gap, agreeing with info before and after" bash -c \
+  "'$gapless' fill '$s/cat.c3d' '$work/cat.filled.c3d' --json > '$work/fill.json' 2> '$work/fill.log' &&
+   grep -q '^wrote ' '$work/fill.log' && '$gapless' info --json '$work/cat.filled.c3d' > '$work/filled.info.json' &&
+   $py '$work/take_report.py' '$work/fill.json' fill '$work/cat.info.json' '$work/filled.info.json' fill &&
+   $py -c 'import json; d=json.load(open(\"$work/fill.json\")); g=d[\"stages\"][0][\"gaps\"]; assert len(g)==json.load(open(\"$work/cat.info.json\"))[\"total_gaps\"], len(g)'"
+check "fill --dry-run --report FILE: the text as before, the report beside it, no output written" bash -c \
+  "'$gapless' fill '$s/cat.c3d' --dry-run --report '$work/dry.json' > '$work/dry.txt' && grep -q '^dry run: nothing written' '$work/dry.txt' &&
+   $py '$work/take_report.py' '$work/dry.json' 'fill --dry-run' '$work/cat.info.json' - fill &&
+   $py -c 'import json; assert json.load(open(\"$work/dry.json\"))[\"output\"] is None'"
+check "filter --json: each filter's report and the per-marker table" bash -c \
+  "'$gapless' filter '$s/cat.c3d' '$work/cat.filtered.c3d' --hampel 5,3 --lowpass 6 --json > '$work/filter.json' 2>/dev/null &&
+   $py '$work/take_report.py' '$work/filter.json' filter '$work/cat.info.json' - hampel,lowpass &&
+   $py -c 'import json; d=json.load(open(\"$work/filter.json\")); assert len(d[\"markers\"])==json.load(open(\"$work/cat.info.json\"))[\"points\"] and d[\"spikes\"]==sum(m[\"spikes\"] for m in d[\"markers\"])==len(d[\"stages\"][0][\"replaced\"]), d[\"spikes\"]'"
+check "clean --report FILE: every stage's library report, in the order the stages ran" bash -c \
+  "'$gapless' clean '$s/cat-black.c3d' '$work/cb.clean.c3d' --report '$work/clean.json' > '$work/clean.txt' &&
+   grep -q '^\[relabel\] ' '$work/clean.txt' && '$gapless' info --json '$s/cat-black.c3d' > '$work/cb.info.json' &&
+   '$gapless' info --json '$work/cb.clean.c3d' > '$work/cb.clean.info.json' &&
+   $py '$work/take_report.py' '$work/clean.json' clean '$work/cb.info.json' '$work/cb.clean.info.json' relabel,fill,despike,lowpass"
+mkdir -p "$work/few" && cp "$s/cat.c3d" "$work/few/"
+fails_with "--json with a folder is refused: a batch's report is --report" "for the folder .* give --report FILE.json" \
+  "$gapless" fill "$work/few" -o "$work/few.out" --json
+
 finish
