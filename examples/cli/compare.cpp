@@ -5,8 +5,10 @@
 // smoothness, rigidity.
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +25,20 @@
 namespace gapless::cli {
 
 namespace {
+
+/// Rows [begin, end) of `take` from its first "Sign start" event to its last "Sign end" (as
+/// `gapless segment --events` writes them), or none when it lacks either or they are reversed.
+std::optional<std::pair<index_type, index_type>> signs_from_events(const c3d::recording& rec) {
+  std::optional<long> first, last;
+  for (const auto& e : c3d::events_with_frames(rec)) {
+    if (e.event.label == "Sign start" && !first) first = e.frame;
+    if (e.event.label == "Sign end") last = e.frame;
+  }
+  const clip<double>& c = rec.points;
+  if (!first || !last || *first > *last || *first < c.first_frame() || *last > c.frame_number(c.frames() - 1))
+    return std::nullopt;
+  return std::pair{index_type(*first - c.first_frame()), index_type(*last - c.first_frame() + 1)};
+}
 
 nlohmann::json to_json(const metrics::compare_report& r) {
   nlohmann::json markers = nlohmann::json::array();
@@ -60,15 +76,22 @@ nlohmann::json to_json(const metrics::compare_report& r) {
 void run_compare(const compare_args& o) {
   check_files({o.spliced, o.natural}, {o.report});
   const auto spliced = load(o.spliced).points;
-  const auto natural_take = load(o.natural).points;
+  const auto natural_recording = load(o.natural);
+  const auto& natural_take = natural_recording.points;
   // The spliced sentence runs from its first sign's start to its last sign's end; the natural
-  // take, recorded from rest to rest, is cut alike: its signing, as gapless segment finds it,
-  // unless a range (NATURAL@FIRST:LAST) or --whole-natural says otherwise.
+  // take, recorded from rest to rest, is cut alike: from its first "Sign start" event to its
+  // last "Sign end" when it has them (gapless segment --events, or a person in Mokka or
+  // Nexus), else to its signing as gapless segment finds it, unless a range
+  // (NATURAL@FIRST:LAST) or --whole-natural says otherwise.
   std::string natural_part;
   clip<double> natural;
   if (o.whole_natural || parse_take_path(o.natural).ranged()) {
     natural = natural_take;
     natural_part = o.whole_natural ? "the whole take (--whole-natural)" : "the range given";
+  } else if (const auto rows = signs_from_events(natural_recording)) {
+    natural = natural_take.sub_clip(rows->first, rows->second);
+    natural_part = "its signing, from its first Sign start event to its last Sign end (NATURAL@FIRST:LAST or "
+                   "--whole-natural to choose)";
   } else {
     const auto choice = guess_hands(natural_take);
     if (!choice.refused.empty()) {

@@ -265,6 +265,12 @@ a=json.load(open(\"$work/cbp.events.json\"))[\"events\"]; b=json.load(sys.stdin)
 assert [(x[\"label\"], round(x[\"time_s\"], 4)) for x in a]==[(x[\"label\"], round(x[\"time_s\"], 4)) for x in b], (a, b)
 assert [2 * x[\"frame\"] - 1 for x in a]==[x[\"frame\"] for x in b], (a, b)'"
 
+check "compare cuts a natural take that has Sign start / Sign end events at them (segment --events writes them)" bash -c \
+  "'$gapless' segment --range 150:330 '$s/cat-black.c3d' --events '$work/cb.events.c3d' > /dev/null &&
+   '$gapless' compare '$work/cbp.c3d' '$work/cb.events.c3d' | head -1 |
+     grep -q 'with .*cb.events.c3d frames 150 to 330: its signing, from its first Sign start event to its last Sign end' &&
+   '$gapless' compare '$work/cbp.c3d' '$work/cb.events.c3d@160:300' | head -1 | grep -q 'frames 160 to 300: the range given'"
+
 # --- one take's JSON report: fill, filter, clean ----------------------------------------
 cat > "$work/take_report.py" <<'PY'
 import json, sys
