@@ -303,13 +303,9 @@ void run_clean(const clean_args& o) {
   if (o.in.empty() || o.out.empty()) throw usage_error("clean needs IN.c3d and OUT.c3d");
   check_files({o.in, o.config}, {o.out, o.batch.report});
   const auto config = read_clean_config(o.config);
-  if (!o.batch.json && o.batch.report.empty()) {
-    clean_take(config, o.in, o.out, std::cout, false);
-    return;
-  }
-  take_report details;
-  const auto numbers = clean_take(config, o.in, o.out, o.batch.json ? std::cerr : std::cout, false, &details);
-  details.emit("clean", o.in, o.out, numbers, o.batch.json, o.batch.report);
+  run_reported("clean", o.in, o.out, o.batch.json, o.batch.report, [&](std::ostream& log, take_report* details) {
+    return clean_take(config, o.in, o.out, log, false, details);
+  });
 }
 
 } // namespace gapless::cli

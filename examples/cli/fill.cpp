@@ -86,13 +86,8 @@ void run_fill(const fill_args& o) {
   }
   if (o.out.empty() && !o.dry_run) throw usage_error("OUT is required (the file to write), unless --dry-run");
   check_files({o.in}, {o.out, o.batch.report});
-  if (!o.batch.json && o.batch.report.empty()) {
-    fill_take(o, o.in, o.out, std::cout, false);
-    return;
-  }
-  take_report details;
-  const auto numbers = fill_take(o, o.in, o.out, o.batch.json ? std::cerr : std::cout, false, &details);
-  details.emit(o.dry_run ? "fill --dry-run" : "fill", o.in, o.dry_run ? "" : o.out, numbers, o.batch.json, o.batch.report);
+  run_reported(o.dry_run ? "fill --dry-run" : "fill", o.in, o.dry_run ? "" : o.out, o.batch.json, o.batch.report,
+               [&o](std::ostream& log, take_report* details) { return fill_take(o, o.in, o.out, log, false, details); });
 }
 
 } // namespace gapless::cli

@@ -215,13 +215,8 @@ void run_filter(const filter_args& o) {
   }
   if (o.out.empty()) throw usage_error("OUT is required (the file to write)");
   check_files({o.in}, {o.out, o.batch.report});
-  if (!o.batch.json && o.batch.report.empty()) {
-    filter_take(o, o.in, o.out, std::cout, false);
-    return;
-  }
-  take_report details;
-  const auto numbers = filter_take(o, o.in, o.out, o.batch.json ? std::cerr : std::cout, false, &details);
-  details.emit("filter", o.in, o.out, numbers, o.batch.json, o.batch.report);
+  run_reported("filter", o.in, o.out, o.batch.json, o.batch.report,
+               [&o](std::ostream& log, take_report* details) { return filter_take(o, o.in, o.out, log, false, details); });
 }
 
 } // namespace gapless::cli

@@ -2,6 +2,8 @@
 // The JSON of take_report.hpp: the library's report types, field by field.
 #include "take_report.hpp"
 
+#include <iostream>
+
 #include <nlohmann/json.hpp>
 
 #include <gapless/fill/report.hpp>
@@ -125,6 +127,17 @@ void take_report::emit(const std::string& command, const std::string& in, const 
   if (numbers.spikes) j["spikes"] = *numbers.spikes;
   if (!body_->markers.empty()) j["markers"] = body_->markers;
   emit_report(std::move(j), command, to_stdout, file);
+}
+
+void run_reported(const std::string& command, const std::string& in, const std::string& out, bool json,
+                  const std::string& report_file, const reported_work& work) {
+  if (!json && report_file.empty()) {
+    work(std::cout, nullptr);
+    return;
+  }
+  take_report details;
+  const take_numbers numbers = work(json ? std::cerr : std::cout, &details);
+  details.emit(command, in, out, numbers, json, report_file);
 }
 
 } // namespace gapless::cli

@@ -4,6 +4,8 @@
 // library's report types for `--json` and `--report FILE.json` (docs/reference/reports.md).
 // The JSON lives in take_report.cpp, so the commands need not compile nlohmann/json.
 
+#include <functional>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <utility>
@@ -54,5 +56,14 @@ private:
   struct body;
   std::unique_ptr<body> body_;
 };
+
+/// The work of a single-file fill, filter or clean: its log to `log`, its stages to
+/// `details` unless that is null.
+using reported_work = std::function<take_numbers(std::ostream& log, take_report* details)>;
+
+/// Runs `work` on one take: its log on stdout, or with `json` on stderr and the report of
+/// `command` on stdout; the report is written to `report_file` too unless it is empty.
+void run_reported(const std::string& command, const std::string& in, const std::string& out, bool json,
+                  const std::string& report_file, const reported_work& work);
 
 } // namespace gapless::cli
