@@ -143,7 +143,7 @@ fails_with "splice --frames beyond the longest transition is refused before any 
   "gapless: error: --frames 100000000 is 1000000.00 s at .*raw.c3d's 100.000 Hz; the longest transition is 3.00 s (300 frames; --max-transition)" \
   "$gapless" splice --frames 100000000 "$work/raw.c3d" "$work/second.c3d" -o "$work/long.c3d"
 fails_with "splice --max-transition bounds the duration model's transitions too" \
-  "the longest transition is 0.01 s (1 frames, max_transition_seconds)" \
+  "the longest transition is 0.01 s (1 frame, max_transition_seconds)" \
   "$gapless" splice --max-transition 0.01 --duration fixed "$work/raw.c3d" "$work/second.c3d" -o "$work/long.c3d"
 check "splice --max-transition lets a longer --frames through" bash -c \
   "'$gapless' splice --no-trim --max-transition 5 --frames 400 --method spline '$work/raw.c3d' '$work/second.c3d' -o '$work/long.c3d' | grep -q '; 400 frames of '"

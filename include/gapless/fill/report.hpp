@@ -110,7 +110,7 @@ inline std::string describe(const gap_record& g, long first_frame = 1) {
   if (!filled && !used.empty()) what += " (" + used + ")";
   if (!g.implausibility.empty()) what += filled ? "; IMPLAUSIBLE, kept: " + g.implausibility : ": " + g.implausibility;
   return std::string(filled ? "filled " : "left   ") + g.marker + " frames " + std::to_string(first_frame + g.gap.begin) +
-         "-" + std::to_string(first_frame + g.gap.end - 1) + " (" + std::to_string(g.gap.size()) + " frames, " +
+         "-" + std::to_string(first_frame + g.gap.end - 1) + " (" + std::to_string(g.gap.size()) + (g.gap.size() == 1 ? " frame, " : " frames, ") +
          to_string(g.gap.kind) + "): " + what;
 }
 

@@ -254,7 +254,7 @@ sentence<Real> concatenate(std::span<const sign<Real>> signs, const Transition& 
              " mm and the duration model asks for " + std::to_string(n) + " frames (" +
              detail::fixed(double(n) / rate, 2) + " s at " + detail::fixed(rate, 3) + " Hz); the longest transition is " +
              detail::fixed(o.max_transition_seconds, 2) + " s (" + std::to_string(max_frames) +
-             " frames, max_transition_seconds)";
+             (max_frames == 1 ? " frame" : " frames") + ", max_transition_seconds)";
     });
     gaps[i] = n;
     total += n + ready[i].frames();
