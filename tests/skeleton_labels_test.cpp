@@ -86,7 +86,9 @@ std::string describe(const markers::relabel_report& report) {
 
 TEST_CASE("synthetic signer, seeds 1-5: swaps undone exactly by repair_labels alone and followed by the IK repair") {
   int swaps = 0, continuity = 0, with_ik = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+  // Under the sanitizers two seeds (every check per take); the counts over five are release's.
+  const std::uint64_t seeds = gapless::testing::sanitized ? 2 : 5;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
     int seed_swaps = 0, seed_continuity = 0, seed_ik = 0;
     for (const auto& t : gapless::synth::session(seed)) {
       CAPTURE(t.name);
@@ -111,7 +113,8 @@ TEST_CASE("synthetic signer, seeds 1-5: swaps undone exactly by repair_labels al
     continuity += seed_continuity;
     with_ik += seed_ik;
   }
-  std::printf("seeds 1-5: %d swaps, undone exactly by repair_labels %d, followed by the IK repair %d\n", swaps, continuity, with_ik);
+  std::printf("seeds 1-%d: %d swaps, undone exactly by repair_labels %d, followed by the IK repair %d\n", int(seeds), swaps, continuity, with_ik);
+  if (gapless::testing::sanitized) return;
   CHECK(swaps == 65);
   CHECK(continuity == 51);
   CHECK(with_ik >= 63); // 64 measured; the miss is a swap of one frame (shorter than min_frames)
@@ -180,6 +183,8 @@ TEST_CASE("untouched real recordings: the IK repair changes nothing") {
                             recording{"kinematics_tennis_serve.c3d", "plug-in-gait"}, recording{"test1.c3d", "plug-in-gait"}}) {
     const std::string file = r.file;
     CAPTURE(file);
+    // Under the sanitizers the two smaller takes (the 83-marker and the 1092-frame ones take minutes there).
+    if (gapless::testing::sanitized && (file.starts_with("M1_02") || file.starts_with("kinematics"))) continue;
     const auto take = gapless::c3d::read(gapless::testing::real_data_dir() / r.file).points;
     // A quicker calibration than the default (100 sampled rows, 10 rounds, and the first
     // reference row without calibrate's search for a better one): its residuals are larger,

@@ -219,24 +219,15 @@ TEST_CASE("propose_template leaves out model outputs and points seen too rarely,
 
 // Under AddressSanitizer the 33 recordings take many minutes (calibrate tries more reference rows
 // where a marker fits badly, as it does on most proposals; eight of them took over 15 minutes):
-// there, four small ones in the three file formats. The release build runs them all.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool sanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool sanitized = true;
-#else
-constexpr bool sanitized = false;
-#endif
-#else
-constexpr bool sanitized = false;
-#endif
+// there, four small ones in the three processors' formats, integer and float. The release
+// build runs them all.
+using gapless::testing::sanitized;
 
 TEST_CASE("propose_template and calibrate on every shared recording") {
   if (!gapless::testing::have_real_data()) return;
   int files = 0, calibrated = 0;
   std::vector<std::filesystem::path> paths; // in name order, as the table is
-  const std::set<std::string> quick{"Eb015vi.c3d", "TESTDPI.c3d", "FunctionalLHip.c3d", "bigparlove.c3d"};
+  const std::set<std::string> quick{"Eb015vr.c3d", "Eb015si.c3d", "TESTDPI.c3d", "bigparlove.c3d"};
   for (const auto& entry : std::filesystem::directory_iterator(gapless::testing::real_data_dir()))
     if (entry.path().extension() == ".c3d" && (!sanitized || quick.contains(entry.path().filename().string())))
       paths.push_back(entry.path());

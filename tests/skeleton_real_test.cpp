@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <string_view>
 
 namespace sk = gapless::skeleton;
 
@@ -46,14 +47,20 @@ std::map<std::string, double> residual_per_segment(const sk::body<double>& b, co
 TEST_CASE("full-body-fingers-83 on the sign-language take: calibrated, solved, residuals per segment") {
   if (!gapless::testing::have_real_data()) return;
   const auto rec = gapless::c3d::read(gapless::testing::real_data_dir() / "M1_02_v2_gest1_sample0.c3d");
-  const auto& take = rec.points;
-  const auto cal = sk::calibrate(sk::templates::full_body_fingers(), take);
+  // Under the sanitizers the whole take and the default calibration take ten minutes: there,
+  // the same steps on fewer sampled rows and rounds and a third of the take solved; the
+  // release build checks the numbers.
+  using gapless::testing::sanitized;
+  sk::calibration_options options;
+  if (sanitized) options.max_frames = 50, options.refinement_rounds = 5;
+  const auto take = sanitized ? rec.points.sub_clip(0, 130) : rec.points;
+  const auto cal = sk::calibrate(sk::templates::full_body_fingers(), rec.points, options);
   CHECK(cal.skeleton.marker_count() == 83);
   CHECK(cal.rms_mm < cal.first_rms_mm);
   // From row 0 the right wrist marker ROWR fits to 23 mm only: calibrate tries other reference
   // rows and keeps a better one, with a note (docs/reference/skeleton_calibrate.md, step 2).
   CHECK(cal.reference_row != 0);
-  CHECK(cal.rms_mm < 4.4);
+  CHECK(cal.rms_mm < (sanitized ? 6.0 : 4.4));
   CHECK(std::any_of(cal.notes.begin(), cal.notes.end(), [](const std::string& n) { return n.starts_with("the first reference row (0) left ROWR"); }));
   const auto m = sk::solve_motion(cal.skeleton, take);
   CHECK(m.residual_mm.allFinite()); // the take has no gaps
@@ -84,6 +91,8 @@ TEST_CASE("plug-in-gait on the shared PiG recordings: the wands where a take has
   for (const expectation e : {expectation{"PiG_Motion-FlatFoot-Full.c3d", 35, 6, 6}, expectation{"kinematics_tennis_serve.c3d", 39, 25, 18},
                               expectation{"test1.c3d", 40, 1.5, 1.5}}) {
     CAPTURE(e.file);
+    // The tennis serve is 1092 frames with a long calibration: under the sanitizers, the two others.
+    if (gapless::testing::sanitized && std::string_view(e.file).starts_with("kinematics")) continue;
     const auto rec = gapless::c3d::read(gapless::testing::real_data_dir() / e.file);
     const auto cal = sk::calibrate(sk::templates::by_name("plug-in-gait"), rec.points);
     CHECK(static_cast<std::size_t>(cal.skeleton.marker_count()) == e.markers);

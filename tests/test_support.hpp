@@ -12,6 +12,21 @@
 
 namespace gapless::testing {
 
+/// True in the AddressSanitizer build, where work runs some 20 times slower: the tests that
+/// calibrate skeletons on real recordings run a smaller share of them there (the release
+/// build runs them all and checks their numbers).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool sanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool sanitized = true;
+#else
+inline constexpr bool sanitized = false;
+#endif
+#else
+inline constexpr bool sanitized = false;
+#endif
+
 /// The folder of the shared real C3D recordings (GAPLESS_C3D_DATA_DIR, set by CMake).
 inline const std::filesystem::path& real_data_dir() {
   static const std::filesystem::path dir{GAPLESS_C3D_DATA_DIR};
