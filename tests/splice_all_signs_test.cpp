@@ -62,8 +62,9 @@ struct error_stats {
 
 TEST_CASE_TEMPLATE("find_sign_boundaries: each isolated take of the signer, with jitter, cut within 0.1 s of the truth",
                    Real, float, double) {
-  // 0.5 mm of jitter ripples the hands' speed by some 30 mm/s; a walk to the speed minimum
-  // that stopped at the first ripple began half of these signs some 40 frames early.
+  // 0.5 mm of jitter ripples the hands' speed; a walk to the speed minimum that stopped at
+  // the first ripple began many of these signs some 40 frames early (it fails 15 of these
+  // checks per scalar type).
   error_stats begins, ends;
   for (unsigned seed = 1; seed <= 4; ++seed)
     for (const auto& entry : synth::vocabulary()) {
