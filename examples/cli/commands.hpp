@@ -104,6 +104,7 @@ struct segment_args {
   boundary_settings bounds;
   bool json = false;
   bool all = false;    ///< --all: every sign of the take (splice::find_all_signs)
+  std::vector<std::string> signs; ///< --signs: the sentence's glosses as isolated takes, in order (splice::match_signs)
   std::string events;  ///< --events OUT.c3d: a copy of the take with the signs as C3D events
   double min_confidence = 0; ///< --min-confidence: with --all, only signs at least this clearly cut
   std::string report;        ///< --report FILE.json (reports.md)
@@ -115,6 +116,7 @@ struct split_args {
   boundary_settings bounds;
   index_type context = 0;    ///< frames kept each side of every sign
   double min_confidence = 0; ///< only signs at least this clearly cut
+  std::vector<std::string> signs; ///< --signs: the glosses' isolated takes, in order (splice::match_signs)
 };
 void run_split(const split_args& o);
 

@@ -272,13 +272,18 @@ void add_segment(CLI::App& app) {
   sub->add_option("--range", o->bounds.range, "The sign's frames FIRST:LAST given by hand (overrides the rule)");
   sub->add_flag("--all", o->all, "Every sign of the take (signs separated by rests, or flowing into each other), with a "
                                  "confidence each");
-  sub->add_option("--min-confidence", o->min_confidence, "With --all: leave out signs cut less clearly than this (0 to 1)")
+  sub->add_option("--signs", o->signs,
+                  "The sentence's glosses in order, an isolated take of each (FILE or FILE@FIRST:LAST, comma-separated): "
+                  "every sign is found by matching its take along the sentence (implies --all)")
+      ->delimiter(',');
+  sub->add_option("--min-confidence", o->min_confidence, "With --all or --signs: leave out signs cut less clearly than this (0 to 1)")
       ->check(finite_number("", 0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--events", o->events, "Write a copy of the take with the signs as C3D events (Sign start, Sign end)");
   sub->add_flag("--json", o->json, "Print JSON instead of text");
   sub->add_option("--report", o->report, "Also write the JSON report to this file (docs/reference/reports.md)");
-  sub->footer("Examples:\n  gapless segment sign.c3d\n  gapless segment --all session.c3d --events session.signs.c3d");
+  sub->footer("Examples:\n  gapless segment sign.c3d\n  gapless segment --all session.c3d --events session.signs.c3d\n"
+              "  gapless segment sentence.c3d --signs cat.c3d,black.c3d");
   sub->callback([o] { run_segment(*o); });
 }
 
@@ -293,8 +298,12 @@ void add_split(CLI::App& app) {
   sub->add_option("--min-confidence", o->min_confidence, "Leave out signs cut less clearly than this (0 to 1)")
       ->check(finite_number("", 0.0, 1.0))
       ->capture_default_str();
+  sub->add_option("--signs", o->signs,
+                  "The glosses in order, an isolated take of each (FILE or FILE@FIRST:LAST, comma-separated): every sign "
+                  "found by matching its take (files IN.01.GLOSS.c3d, ...)")
+      ->delimiter(',');
   add_boundary_options(*sub, o->bounds);
-  sub->footer("Example: gapless split session.c3d -o signs --context 30");
+  sub->footer("Examples:\n  gapless split session.c3d -o signs --context 30\n  gapless split sentence.c3d -o signs --signs cat.c3d,black.c3d");
   sub->callback([o] { run_split(*o); });
 }
 

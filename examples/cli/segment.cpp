@@ -21,6 +21,23 @@
 
 namespace gapless::cli {
 
+namespace {
+
+/// Throws usage_error unless the take's hands can be guessed (or are given).
+void check_hands(const clip<double>& take, const boundary_settings& s, const std::string& file) {
+  const auto bo = s.options(take);
+  if (const auto choice = guess_hands(take, bo.hands, bo.vertical_axis); !choice.refused.empty())
+    throw usage_error(file + ": " + choice.refused + "; name the hand markers with --hands");
+}
+
+/// `files` and the files of the --signs takes.
+std::vector<std::string> with_sign_takes(std::vector<std::string> files, const std::vector<std::string>& signs) {
+  for (const auto& s : signs) files.push_back(file_of(s));
+  return files;
+}
+
+} // namespace
+
 splice::boundary_options boundary_settings::options(const clip<double>& take) const {
   splice::boundary_options o;
   o.hands = resolve_markers(take, split_names(hands), "--hands", "the take");
@@ -104,14 +121,50 @@ splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const bou
   return splice::find_sign_boundaries(take, splice::speed_minima{.space_fraction = s.space_fraction}, o);
 }
 
-splice::all_signs find_all_signs(const clip<double>& take, const boundary_settings& s, double min_confidence) {
-  if (s.rule != "speed")
-    throw usage_error("--all cuts every sign with the speed rule (rests, then transitions by hand speed); leave out --rule " + s.rule);
-  if (!s.range.empty()) throw usage_error("--range gives one sign by hand; --all finds every sign (give one or the other)");
-  splice::all_signs_options o;
-  o.boundaries = s.options(take);
-  o.rule.space_fraction = s.space_fraction;
-  auto found = splice::find_all_signs(take, o);
+splice::all_signs find_all_signs(const clip<double>& take, const boundary_settings& s, double min_confidence,
+                                 const std::vector<std::string>& sign_takes) {
+  if (!s.range.empty()) throw usage_error("--range gives one sign by hand; --all and --signs find every sign (give one or the other)");
+  splice::all_signs found;
+  if (sign_takes.empty()) {
+    if (s.rule != "speed")
+      throw usage_error("--all cuts every sign with the speed rule (rests, then transitions by hand speed); leave out --rule " +
+                        s.rule + ", or give the glosses' takes with --signs");
+    splice::all_signs_options o;
+    o.boundaries = s.options(take);
+    o.rule.space_fraction = s.space_fraction;
+    found = splice::find_all_signs(take, o);
+  } else {
+    std::vector<splice::sign_template<double>> templates;
+    std::vector<std::string> described;
+    for (const auto& argument : sign_takes) {
+      const take_path path = parse_take_path(argument);
+      auto rec = load_whole(argument);
+      std::pair<index_type, index_type> rows;
+      std::string how;
+      if (path.ranged()) {
+        rows = rows_of(path, rec.points);
+        how = "as given";
+      } else {
+        check_hands(rec.points, s, path.file);
+        const auto b = find_sign_boundaries(rec.points, s);
+        rows = {b.begin, b.end};
+        how = "by the " + s.rule + " rule";
+      }
+      const std::string name = std::filesystem::path(path.file).stem().string();
+      described.push_back("template " + std::to_string(templates.size() + 1) + ", " + name + ": " + path.file + " frames " +
+                          std::to_string(rec.points.frame_number(rows.first)) + " to " +
+                          std::to_string(rec.points.frame_number(rows.second - 1)) + " (" + how + ")");
+      templates.push_back({name, {std::move(rec.points), rows.first, rows.second}});
+    }
+    splice::match_options o;
+    o.boundaries = s.options(take);
+    try {
+      found = splice::match_signs(take, std::span<const splice::sign_template<double>>(templates), o);
+    } catch (const invalid_argument& e) {
+      throw usage_error(e.what());
+    }
+    found.notes.insert(found.notes.begin(), described.begin(), described.end());
+  }
   if (min_confidence > 0) {
     const auto before = found.signs.size();
     std::erase_if(found.signs, [&](const splice::found_sign& f) { return f.confidence < min_confidence; });
@@ -125,7 +178,8 @@ splice::all_signs find_all_signs(const clip<double>& take, const boundary_settin
 nlohmann::json all_signs_json(const clip<double>& take, const splice::all_signs& a) {
   nlohmann::json signs = nlohmann::json::array();
   for (const auto& f : a.signs)
-    signs.push_back({{"first_frame", take.frame_number(f.begin)},
+    signs.push_back({{"name", f.name.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.name)},
+                     {"first_frame", take.frame_number(f.begin)},
                      {"last_frame", take.frame_number(f.end - 1)},
                      {"begin_row", f.begin},
                      {"end_row", f.end},
@@ -164,12 +218,13 @@ namespace {
 /// `rec` with the signs as events of the EVENT group ("Sign start" and "Sign end" at each sign's
 /// first and last frame, context General, after the events the file had), written to `out`.
 void write_sign_events(c3d::recording rec, const std::vector<std::pair<index_type, index_type>>& signs,
-                       const std::vector<double>& confidence, const std::string& in, const std::string& out,
-                       std::ostream& log) {
+                       const std::vector<double>& confidence, const std::vector<std::string>& names, const std::string& in,
+                       const std::string& out, std::ostream& log) {
   auto events = c3d::events_of(rec);
   const auto& c = rec.points;
   for (std::size_t k = 0; k < signs.size(); ++k) {
-    const std::string what = "sign " + std::to_string(k + 1) + " of " + std::to_string(signs.size()) + " (gapless segment" +
+    const std::string gloss = k < names.size() && !names[k].empty() ? names[k] + ": " : "";
+    const std::string what = gloss + "sign " + std::to_string(k + 1) + " of " + std::to_string(signs.size()) + " (gapless segment" +
                              (confidence.empty() ? std::string(")") : ", confidence " + number_text(confidence[k]) + ")");
     events.push_back({"General", "Sign start", what, "", c3d::seconds_of_frame(c.frame_number(signs[k].first), c.rate())});
     events.push_back({"General", "Sign end", what, "", c3d::seconds_of_frame(c.frame_number(signs[k].second - 1), c.rate())});
@@ -179,18 +234,12 @@ void write_sign_events(c3d::recording rec, const std::vector<std::pair<index_typ
   log << "wrote " << out << ": a copy of the take with " << 2 * signs.size() << " sign events (Sign start, Sign end)\n";
 }
 
-/// Throws usage_error unless the take's hands can be guessed (or are given).
-void check_hands(const clip<double>& take, const boundary_settings& s, const std::string& file) {
-  const auto bo = s.options(take);
-  if (const auto choice = guess_hands(take, bo.hands, bo.vertical_axis); !choice.refused.empty())
-    throw usage_error(file + ": " + choice.refused + "; name the hand markers with --hands");
-}
-
 void print_all_signs(const clip<double>& take, const splice::all_signs& a) {
   std::cout << "signs:    " << a.signs.size() << '\n';
   for (std::size_t k = 0; k < a.signs.size(); ++k) {
     const auto& f = a.signs[k];
-    std::cout << "  " << std::setw(3) << k + 1 << "  frames " << take.frame_number(f.begin) << " to " << take.frame_number(f.end - 1)
+    std::cout << "  " << std::setw(3) << k + 1 << (f.name.empty() ? "" : "  " + f.name) << "  frames " << take.frame_number(f.begin)
+              << " to " << take.frame_number(f.end - 1)
               << " (" << f.end - f.begin << " frames, " << std::fixed << std::setprecision(2) << double(f.end - f.begin) / take.rate()
               << " s)  confidence " << f.confidence << '\n';
   }
@@ -203,13 +252,14 @@ void print_all_signs(const clip<double>& take, const splice::all_signs& a) {
 } // namespace
 
 void run_segment(const segment_args& o) {
-  check_files({o.file}, {o.events, o.report});
-  if (o.min_confidence > 0 && !o.all) throw usage_error("--min-confidence goes with --all (one sign has no neighbours to be told from)");
+  check_files(with_sign_takes({o.file}, o.signs), {o.events, o.report});
+  if (o.min_confidence > 0 && !o.all && o.signs.empty())
+    throw usage_error("--min-confidence goes with --all or --signs (one sign has no neighbours to be told from)");
   const auto rec = load(o.file);
   const auto& take = rec.points;
   check_hands(take, o.bounds, o.file);
-  if (o.all) {
-    const auto a = find_all_signs(take, o.bounds, o.min_confidence);
+  if (o.all || !o.signs.empty()) {
+    const auto a = find_all_signs(take, o.bounds, o.min_confidence, o.signs);
     if (o.json || !o.report.empty()) {
       auto j = all_signs_json(take, a);
       j["file"] = o.file;
@@ -222,13 +272,14 @@ void run_segment(const segment_args& o) {
     if (!o.events.empty()) {
       std::vector<std::pair<index_type, index_type>> rows;
       std::vector<double> confidence;
-      for (const auto& f : a.signs) rows.emplace_back(f.begin, f.end), confidence.push_back(f.confidence);
-      write_sign_events(rec, rows, confidence, o.file, o.events, o.json ? std::cerr : std::cout);
+      std::vector<std::string> names;
+      for (const auto& f : a.signs) rows.emplace_back(f.begin, f.end), confidence.push_back(f.confidence), names.push_back(f.name);
+      write_sign_events(rec, rows, confidence, names, o.file, o.events, o.json ? std::cerr : std::cout);
     }
     return;
   }
   const auto b = find_sign_boundaries(take, o.bounds);
-  if (!o.events.empty()) write_sign_events(rec, {{b.begin, b.end}}, {}, o.file, o.events, o.json ? std::cerr : std::cout);
+  if (!o.events.empty()) write_sign_events(rec, {{b.begin, b.end}}, {}, {}, o.file, o.events, o.json ? std::cerr : std::cout);
   if (o.json || !o.report.empty()) {
     auto j = boundaries_json(take, b);
     j["file"] = o.file;
@@ -252,7 +303,7 @@ void run_segment(const segment_args& o) {
 namespace gapless::cli {
 
 void run_split(const split_args& o) {
-  check_files({o.in}, {});
+  check_files(with_sign_takes({o.in}, o.signs), {});
   check_output_folder(o.dir);
   const auto whole = load_whole(o.in);
   const take_path in = parse_take_path(o.in);
@@ -260,7 +311,7 @@ void run_split(const split_args& o) {
   const auto rec = in.ranged() ? c3d::cut(whole, from, to) : whole;
   const auto& take = rec.points;
   check_hands(take, o.bounds, o.in);
-  const auto a = find_all_signs(take, o.bounds, o.min_confidence);
+  const auto a = find_all_signs(take, o.bounds, o.min_confidence, o.signs);
   if (a.signs.empty()) throw usage_error(o.in + ": no sign found (the hands never move faster than the thresholds); nothing written");
   std::filesystem::create_directories(o.dir);
   const std::string stem = std::filesystem::path(in.file).stem().string();
@@ -271,7 +322,7 @@ void run_split(const split_args& o) {
     const index_type begin = std::max<index_type>(0, f.begin - o.context) + from;
     const index_type end = std::min<index_type>(take.frames(), f.end + o.context) + from;
     std::ostringstream name;
-    name << stem << '.' << std::setw(width) << std::setfill('0') << k + 1 << ".c3d";
+    name << stem << '.' << std::setw(width) << std::setfill('0') << k + 1 << (f.name.empty() ? "" : "." + f.name) << ".c3d";
     const auto out = (std::filesystem::path(o.dir) / name.str()).string();
     check_files({}, {out});
     c3d::cut_report report;

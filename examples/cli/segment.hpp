@@ -34,9 +34,13 @@ markers::hand_choice guess_hands(const clip<double>& take, const std::vector<std
 /// --space-fraction; the defaults are the library's.
 splice::sign_boundaries find_sign_boundaries(const clip<double>& take, const boundary_settings& s = {});
 
-/// splice::find_all_signs with the boundary options of `s` (its --rule must be speed, and no
-/// --range), compiled once here; signs below `min_confidence` are left out (and noted).
-splice::all_signs find_all_signs(const clip<double>& take, const boundary_settings& s, double min_confidence = 0);
+/// Every sign of `take`, compiled once here: without `sign_takes`, splice::find_all_signs with
+/// the boundary options of `s` (its --rule must be speed); with them (--signs: FILE or
+/// FILE@FIRST:LAST, an isolated take of each gloss in the sentence's order, named by the
+/// file's stem), splice::match_signs, each template's sign cut by `s`'s rule unless its range
+/// gives it. No --range either way. Signs below `min_confidence` are left out (and noted).
+splice::all_signs find_all_signs(const clip<double>& take, const boundary_settings& s, double min_confidence = 0,
+                                 const std::vector<std::string>& sign_takes = {});
 
 /// Every sign as JSON, in the take's frame numbers and rows.
 nlohmann::json all_signs_json(const clip<double>& take, const splice::all_signs& a);

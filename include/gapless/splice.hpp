@@ -6,6 +6,7 @@
 
 #include "gapless/splice/align.hpp"
 #include "gapless/splice/all_signs.hpp"
+#include "gapless/splice/matched_signs.hpp"
 #include "gapless/splice/any_transition.hpp"
 #include "gapless/splice/automatic.hpp"
 #include "gapless/splice/boundaries.hpp"

@@ -82,6 +82,28 @@ check "split writes one take per sign, each the sign and its context, frame numb
    [ \$(ls '$work/signs' | wc -l) -eq 2 ] && [ -f '$work/signs/joined.01.c3d' ] && [ -f '$work/signs/joined.02.c3d' ] &&
    read -r a b < <('$gapless' segment --all --json '$work/joined.c3d' | $py -c 'import json,sys; x=json.load(sys.stdin)[\"signs\"][1]; print(x[\"first_frame\"], x[\"last_frame\"])') &&
    '$gapless' info --json '$work/signs/joined.02.c3d' | $py -c \"import json,sys; d=json.load(sys.stdin); assert (d['first_frame'], d['frames'])==(\$a-10, \$b-\$a+21), d\""
+# Known glosses: the isolated takes as templates. cat-black is the pair the speed rule cannot
+# split (the left hand joins cat and leaves black at its own pace).
+check "segment --signs finds each gloss of cat-black by its isolated take, within 3 frames of the truth" bash -c \
+  "'$gapless' segment --json '$s/cat-black.c3d' --signs '$s/cat.c3d,$s/black.c3d' | $py -c \"import json,sys
+d=json.load(sys.stdin); g=d['signs']; t=[p for p in json.load(open('$s/cat-black.truth.json'))['parts'] if p['what']!='transition']
+assert d['command']=='segment --all' and [x['name'] for x in g]==['cat', 'black'], g
+assert all(abs(x['first_frame']-p['first_frame'])<=3 and abs(x['last_frame']-p['last_frame'])<=3 for x, p in zip(g, t)), (g, t)
+assert all(0.5 < x['confidence'] <= 1 for x in g), g
+assert any(n.startswith('template 1, cat: ') for n in d['notes']), d['notes']\""
+check "segment --signs prints the glosses; --events names them; split --signs writes IN.01.GLOSS.c3d" bash -c \
+  "'$gapless' segment '$s/cat-black.c3d' --signs '$s/cat.c3d,$s/black.c3d' --events '$work/cb.signs.c3d' > '$work/cb.txt' &&
+   grep -Eq '^ +1  cat  frames 14[0-9] to ' '$work/cb.txt' && grep -Eq '^ +2  black  frames ' '$work/cb.txt' &&
+   '$gapless' info '$work/cb.signs.c3d' | grep -q 'Sign start  — black: sign 2 of 2 (gapless segment, confidence 0' &&
+   '$gapless' split '$s/cat-black.c3d' -o '$work/cb' --signs '$s/cat.c3d,$s/black.c3d' >/dev/null &&
+   [ -f '$work/cb/cat-black.01.cat.c3d' ] && [ -f '$work/cb/cat-black.02.black.c3d' ]"
+check "a template's range (FILE@FIRST:LAST) is its sign as given" bash -c \
+  "'$gapless' segment --json '$s/cat-black.c3d' --signs '$s/cat.c3d@150:250,$s/black.c3d' | $py -c \"import json,sys
+d=json.load(sys.stdin); assert any('cat.c3d frames 150 to 250 (as given)' in n for n in d['notes']), d['notes']\""
+fails_with "segment --signs with a missing take names it" 'cannot read ".*absent.c3d": no such file' \
+  "$gapless" segment "$s/cat-black.c3d" --signs "$s/cat.c3d,$s/absent.c3d"
+fails_with "segment --signs with --range is refused" "--range gives one sign by hand" \
+  "$gapless" segment "$s/cat-black.c3d" --signs "$s/cat.c3d" --range 1:100
 fails_with "segment --all with the space rule is refused" "--all cuts every sign with the speed rule" \
   "$gapless" segment --all --rule space "$s/cat.c3d"
 fails_with "--min-confidence without --all is refused" "--min-confidence goes with --all" \
@@ -92,6 +114,9 @@ if [ -d "$data" ]; then
      '$gapless' segment --all --json '$data/M1_02_v2_gest1_sample0.c3d' | $py -c \"import json,sys
 d=json.load(sys.stdin)['signs']; m=json.load(open('$work/m1.json'))
 assert [(x['first_frame'], x['last_frame']) for x in d]==[(m['first_frame'], m['last_frame'])], (d, m)\""
+  check "segment --signs on the real take with its own sign as the template finds exactly that sign" bash -c \
+    "'$gapless' segment --json '$data/M1_02_v2_gest1_sample0.c3d' --signs '$data/M1_02_v2_gest1_sample0.c3d@1098:1259' | $py -c \"import json,sys
+d=json.load(sys.stdin)['signs']; assert [(x['name'], x['first_frame'], x['last_frame']) for x in d]==[('M1_02_v2_gest1_sample0', 1098, 1259)], d\""
 fi
 
 # --- resample --------------------------------------------------------------------------

@@ -50,6 +50,29 @@ Eigen::Matrix3Xd mean_positions(const clip<Real>& c, const std::vector<index_typ
   return out;
 }
 
+/// The least-squares turn about the vertical of the points `from` onto the points `to`
+/// (columns paired, every one finite, at least one): the 2-D Kabsch fit of their horizontal
+/// positions about their centroids, and those centroids. `angle` is 0 for a single point.
+struct vertical_turn_fit {
+  double angle = 0; ///< radians, right-handed about `vertical`
+  Eigen::Vector3d from_centre = Eigen::Vector3d::Zero(), to_centre = Eigen::Vector3d::Zero();
+};
+inline vertical_turn_fit vertical_turn(const Eigen::Matrix3Xd& to, const Eigen::Matrix3Xd& from, int vertical) {
+  vertical_turn_fit out;
+  out.to_centre = to.rowwise().mean();
+  out.from_centre = from.rowwise().mean();
+  if (to.cols() < 2) return out;
+  const int u = (vertical + 1) % 3, w = (vertical + 2) % 3; // horizontal plane, right-handed
+  double dot = 0, cross = 0;
+  for (Eigen::Index i = 0; i < to.cols(); ++i) {
+    const Eigen::Vector3d p = from.col(i) - out.from_centre, q = to.col(i) - out.to_centre;
+    dot += p(u) * q(u) + p(w) * q(w);
+    cross += p(u) * q(w) - p(w) * q(u);
+  }
+  out.angle = std::atan2(cross, dot);
+  return out;
+}
+
 } // namespace detail
 
 /// The rigid transform that carries `next` onto `previous` at their junction: its trunk
@@ -75,29 +98,21 @@ geometry::rigid_transform<Real> alignment(const sign<Real>& previous, const sign
   }
   const Eigen::Matrix3Xd a = detail::mean_positions(previous.take, trunk, std::max<index_type>(previous.begin, previous.end - o.frames), previous.end);
   const Eigen::Matrix3Xd b = detail::mean_positions(next.take, in_next, next.begin, std::min(next.end, next.begin + o.frames));
-  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
   std::vector<index_type> valid;
   for (index_type i = 0; i < a.cols(); ++i)
-    if (a.col(i).allFinite() && b.col(i).allFinite()) valid.push_back(i), ca += a.col(i), cb += b.col(i);
+    if (a.col(i).allFinite() && b.col(i).allFinite()) valid.push_back(i);
   expects(!valid.empty(), [&] {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
     return "alignment: no trunk marker (" + list + ") is valid at the junction of both signs";
   });
-  ca /= double(valid.size());
-  cb /= double(valid.size());
+  const auto fit = detail::vertical_turn(a(Eigen::all, valid), b(Eigen::all, valid), vertical);
+  const Eigen::Vector3d ca = fit.to_centre, cb = fit.from_centre;
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   if (o.rotate_about_vertical && valid.size() >= 2) {
-    const int u = (vertical + 1) % 3, w = (vertical + 2) % 3; // horizontal plane, right-handed
-    double dot = 0, cross = 0;
-    for (index_type i : valid) {
-      const Eigen::Vector3d p = b.col(i) - cb, q = a.col(i) - ca;
-      dot += p(u) * q(u) + p(w) * q(w);
-      cross += p(u) * q(w) - p(w) * q(u);
-    }
     Eigen::Vector3d up = Eigen::Vector3d::Zero();
     up(vertical) = 1;
-    rotation = Eigen::AngleAxisd(std::atan2(cross, dot), up).toRotationMatrix();
+    rotation = Eigen::AngleAxisd(fit.angle, up).toRotationMatrix();
   }
   geometry::rigid_transform<Real> t;
   t.rotation = rotation.template cast<Real>();

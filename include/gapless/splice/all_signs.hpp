@@ -54,6 +54,7 @@ struct found_sign {
   /// clearer cuts.
   double confidence = 1;
   std::vector<std::string> notes; ///< how each end was found, with frame numbers
+  std::string name = {};          ///< the gloss, when known (`match_signs`); empty from `find_all_signs`
 };
 
 /// Every sign `find_all_signs` found, and why.
@@ -106,6 +107,19 @@ inline valleys_and_peaks prominent_valleys(std::span<const double> s, index_type
   return out;
 }
 
+/// The hands `o` chooses in `take` (checked as `find_sign_boundaries` checks them), written
+/// into `out` with their peak speed, and the hands' smoothed speed row by row.
+template <std::floating_point Real>
+std::pair<markers::hand_choice, std::vector<double>> hands_and_speed(const clip<Real>& take, const boundary_options& o,
+                                                                     all_signs& out, const char* who) {
+  auto choice = checked_hands(take, o, who);
+  for (index_type m : choice.markers) out.hands.push_back(take.marker_name(m));
+  out.hands_chosen = choice.rule;
+  std::vector<double> s = hand_speed(take, choice.markers, o.smoothing_s);
+  out.peak_speed_mm_s = measured_peak(take, choice, s, who);
+  return {std::move(choice), std::move(s)};
+}
+
 } // namespace detail
 
 /// Every sign of `take`, a take of many signs: signs with rests between them (rest → sign →
@@ -156,12 +170,10 @@ all_signs find_all_signs(const clip<Real>& take, const all_signs_options& o = {}
   });
   all_signs out;
   const index_type n = take.frames();
-  const auto choice = detail::checked_hands(take, o.boundaries, who);
-  for (index_type m : choice.markers) out.hands.push_back(take.marker_name(m));
-  out.hands_chosen = choice.rule;
-  const std::vector<double> s = hand_speed(take, choice.markers, o.boundaries.smoothing_s);
+  const auto hands_speed = detail::hands_and_speed(take, o.boundaries, out, who);
+  const auto& choice = hands_speed.first; // named, not bound: lambdas capture them
+  const std::vector<double>& s = hands_speed.second;
   const std::vector<double> h = hand_height(take, choice.markers, o.boundaries.vertical_axis);
-  out.peak_speed_mm_s = detail::measured_peak(take, choice, s, who);
   const detail::speed_thresholds thresholds = detail::movement_thresholds(out.peak_speed_mm_s, o.boundaries);
   const double high = thresholds.high, low = thresholds.low;
   auto speed = [&](index_type r) { return std::isfinite(s[std::size_t(r)]) ? s[std::size_t(r)] : 0.0; };
