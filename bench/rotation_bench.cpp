@@ -234,10 +234,16 @@ void register_interpolant(const std::string& label) {
 const bool rotation_registered = [] {
   for (const std::size_t n : {std::size_t(8), std::size_t(64)})
     for (const bool sorted : {true, false}) {
-      const std::string tail = "/" + std::to_string(n) + (sorted ? "/sorted" : "/random");
-      benchmark::RegisterBenchmark(("rotation/eval/eigen_slerp" + tail).c_str(),
+      // Appended, not `"…" + tail`: GCC 12 at -O3 warns of an overlapping memcpy there
+      // (-Werror=restrict, a false positive of its string inlining).
+      const auto named = [&](const char* head) {
+        std::string name(head);
+        name.append("/").append(std::to_string(n)).append(sorted ? "/sorted" : "/random");
+        return name;
+      };
+      benchmark::RegisterBenchmark(named("rotation/eval/eigen_slerp").c_str(),
                                    [n, sorted](benchmark::State& s) { evaluate_bracket(s, n, sorted, eigen_slerp); });
-      benchmark::RegisterBenchmark(("rotation/eval/free_slerp" + tail).c_str(),
+      benchmark::RegisterBenchmark(named("rotation/eval/free_slerp").c_str(),
                                    [n, sorted](benchmark::State& s) { evaluate_bracket(s, n, sorted, free_slerp); });
     }
   register_interpolant<slerp_r>("slerp");
