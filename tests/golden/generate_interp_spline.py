@@ -80,7 +80,13 @@ def main():
                 bc = ((2, left), (2, right))
             s = CubicSpline(t, x, bc_type=bc)
             cases.append((f"cubic {tag} {set_name}", 3, tag, left, right, t, x, pts, s(pts), s(pts, 1), s(pts, 2)))
-    for set_name in ["six", "seven", "twelve", "marker"]:
+    # Frame numbers as times (h = 1) and half frames (h = 0.5), 40 knots around a 6-frame gap:
+    # long enough runs of evenly spaced knots for quintic_spline's cardinal shortcut. Built
+    # without the generator's random numbers, after the other sets, so those stay as they were.
+    frames = np.array([f for f in range(100, 146) if not 118 <= f <= 123], dtype=np.float64)
+    for set_name, scale in [("frames", 1.0), ("half_frames", 0.5)]:
+        sets[set_name] = (f32(frames * scale), f32(1200.0 + 80.0 * np.sin(0.21 * frames) + 3.0 * np.cos(1.3 * frames)))
+    for set_name in ["six", "seven", "twelve", "marker", "frames", "half_frames"]:
         t, x = sets[set_name]
         pts = points_for(t, rng)
         for tag in ["not_a_knot", "natural"]:

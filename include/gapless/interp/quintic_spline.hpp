@@ -83,6 +83,23 @@ void bspline_basis_derivatives(std::span<const Real> knots, std::size_t span, Re
   }
 }
 
+/// D^r B_j at the left end of a knot span of the cardinal B-splines of `degree` (unit knots
+/// 0, 1, …, 2·degree + 1, span `degree`): `bspline_basis_derivatives`' table there. Where the
+/// knots around a span are evenly spaced by h, its table is this one with row r divided by
+/// hʳ; for h = 1 (frame numbers as times) it is the same table bit for bit, since that
+/// routine only ever sees differences of the knots.
+template <class Real, std::size_t degree>
+const std::array<std::array<Real, degree + 1>, degree + 1>& cardinal_basis_derivatives() noexcept {
+  static const auto table = [] {
+    std::array<Real, 2 * degree + 2> knots{};
+    for (std::size_t i = 0; i < knots.size(); ++i) knots[i] = Real(i);
+    std::array<std::array<Real, degree + 1>, degree + 1> out{};
+    bspline_basis_derivatives<Real, degree>(std::span<const Real>(knots), degree, Real(degree), degree, out);
+    return out;
+  }();
+  return table;
+}
+
 /// Solves the banded system A·y = b in place by Gaussian elimination with partial pivoting
 /// (LAPACK `gbsv`'s algorithm, which SciPy's `make_interp_spline` calls). Row r of A is stored
 /// at band[r·w + (c − r + lower)] for columns c ∈ [r − lower, r + upper + lower],
@@ -137,7 +154,10 @@ bool banded_solve(std::size_t n, std::size_t lower, std::size_t upper, std::vect
 ///
 /// Construction: the collocation system Σⱼ cⱼ·Bⱼ(tᵢ) = xᵢ (plus the end rows) is banded with
 /// at most 5 sub- and super-diagonals (de Boor, A Practical Guide to Splines, 2001, ch. XIII)
-/// and is solved by banded Gaussian elimination with partial pivoting, O(n). The B-spline
+/// and is solved by banded Gaussian elimination with partial pivoting, O(n). Where the knots
+/// are evenly spaced (eleven in a row around a span: a take's frames away from its gaps and
+/// ends) the B-splines' values and derivatives are the cardinal ones, scaled, instead of a
+/// Cox–de Boor recurrence per row and piece. The B-spline
 /// form is then converted once to Taylor coefficients about each breakpoint, so evaluation
 /// is a binary search plus one Horner sweep. Values at breakpoint knots are the data exactly.
 /// Outside [t₀, tₙ₋₁] the end quintics are extended (SciPy `extrapolate=True`).
@@ -246,11 +266,24 @@ private:
     std::vector<Real> band(rows.size() * width, Real(0));
     std::vector<Real> solution(rows.size());
     basis_table basis{};
+    // Where the knots around a span are evenly spaced (the interior of a take's frames), the
+    // basis there is the cardinal one, scaled: no Cox–de Boor recurrence per row and piece.
+    const auto& cardinal = detail::cardinal_basis_derivatives<Real, k>();
+    const auto even_step = [&](std::size_t l) -> Real { // h when knots l − k … l + k + 1 are evenly spaced, else 0
+      if (l < k || l + k + 1 >= knot_vector.size()) return Real(0);
+      const Real h = knot_vector[l + 1] - knot_vector[l];
+      for (std::size_t i = l - k; i <= l + k; ++i)
+        if (knot_vector[i + 1] - knot_vector[i] != h) return Real(0);
+      return h;
+    };
     for (std::size_t r = 0; r < rows.size(); ++r) {
-      detail::bspline_basis_derivatives<Real, k>(knots_view, rows[r].span, rows[r].site, rows[r].order, basis);
+      const bool cardinal_row = rows[r].order == 0 && rows[r].site == knot_vector[rows[r].span] && even_step(rows[r].span) > 0;
+      if (!cardinal_row)
+        detail::bspline_basis_derivatives<Real, k>(knots_view, rows[r].span, rows[r].site, rows[r].order, basis);
+      const auto& values = cardinal_row ? cardinal[0] : basis[rows[r].order];
       for (std::size_t j = 0; j <= k; ++j) {
         const std::size_t column = rows[r].span - k + j;
-        band[r * width + (column + lower - r)] = basis[rows[r].order][j];
+        band[r * width + (column + lower - r)] = values[j];
       }
       solution[r] = rows[r].rhs;
     }
@@ -267,7 +300,13 @@ private:
     for (std::size_t l = k; l < coefficient_count; ++l) {
       const Real left = knot_vector[l];
       if (!(left < knot_vector[l + 1])) continue;
-      detail::bspline_basis_derivatives<Real, k>(knots_view, l, left, k, basis);
+      if (const Real h = even_step(l); h > 0) {
+        Real scale = 1;
+        for (std::size_t order = 0; order <= k; ++order, scale /= h)
+          for (std::size_t j = 0; j <= k; ++j) basis[order][j] = cardinal[order][j] * scale;
+      } else {
+        detail::bspline_basis_derivatives<Real, k>(knots_view, l, left, k, basis);
+      }
       Real factorial = 1;
       for (std::size_t order = 0; order <= k; ++order) {
         if (order > 1) factorial *= Real(order);
