@@ -104,35 +104,44 @@ const std::array<std::array<Real, degree + 1>, degree + 1>& cardinal_basis_deriv
 /// (LAPACK `gbsv`'s algorithm, which SciPy's `make_interp_spline` calls). Row r of A is stored
 /// at band[r·w + (c − r + lower)] for columns c ∈ [r − lower, r + upper + lower],
 /// w = 2·lower + upper + 1 (the extra `lower` columns take the fill-in of row swaps).
-/// O(n·lower·(lower + upper)). Returns false when a pivot column is exactly zero.
+/// Each row's last non-zero column is tracked (a swap moves it, an elimination widens it), and
+/// only columns up to it are touched: the rest are exact zeros, whose products change nothing,
+/// so the result is the same bit for bit as sweeping the whole band. `last` is scratch of n
+/// entries. O(n·lower·(lower + upper)) at most. Returns false when a pivot column is exactly zero.
 template <class Real>
-bool banded_solve(std::size_t n, std::size_t lower, std::size_t upper, std::vector<Real>& band,
-                  std::vector<Real>& rhs) noexcept {
+bool banded_solve(std::size_t n, std::size_t lower, std::size_t upper, std::vector<Real>& band, std::vector<Real>& rhs,
+                  std::vector<std::size_t>& last) noexcept {
   const std::size_t w = 2 * lower + upper + 1;
   const auto entry = [&](std::size_t r, std::size_t c) -> Real& { return band[r * w + (c + lower - r)]; };
+  last.resize(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    std::size_t c = std::min(n - 1, r + upper + lower);
+    while (c > r && entry(r, c) == Real(0)) --c;
+    last[r] = c;
+  }
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t last_row = std::min(n - 1, j + lower);
-    const std::size_t last_column = std::min(n - 1, j + upper + lower);
     std::size_t pivot = j;
     for (std::size_t i = j + 1; i <= last_row; ++i)
       if (std::abs(entry(i, j)) > std::abs(entry(pivot, j))) pivot = i;
     if (entry(pivot, j) == Real(0)) return false;
     if (pivot != j) {
-      for (std::size_t c = j; c <= last_column; ++c) std::swap(entry(pivot, c), entry(j, c));
+      for (std::size_t c = j; c <= std::max(last[pivot], last[j]); ++c) std::swap(entry(pivot, c), entry(j, c));
       std::swap(rhs[pivot], rhs[j]);
+      std::swap(last[pivot], last[j]);
     }
     const Real inverse = Real(1) / entry(j, j);
     for (std::size_t i = j + 1; i <= last_row; ++i) {
       const Real factor = entry(i, j) * inverse;
       if (factor == Real(0)) continue;
-      for (std::size_t c = j + 1; c <= last_column; ++c) entry(i, c) -= factor * entry(j, c);
+      for (std::size_t c = j + 1; c <= last[j]; ++c) entry(i, c) -= factor * entry(j, c);
+      last[i] = std::max(last[i], last[j]);
       rhs[i] -= factor * rhs[j];
     }
   }
   for (std::size_t i = n; i-- > 0;) {
-    const std::size_t last_column = std::min(n - 1, i + upper + lower);
     Real sum = rhs[i];
-    for (std::size_t c = i + 1; c <= last_column; ++c) sum -= entry(i, c) * rhs[c];
+    for (std::size_t c = i + 1; c <= last[i]; ++c) sum -= entry(i, c) * rhs[c];
     rhs[i] = sum / entry(i, i);
   }
   return true;
@@ -287,7 +296,8 @@ private:
       }
       solution[r] = rows[r].rhs;
     }
-    if (!detail::banded_solve<Real>(rows.size(), lower, upper, band, solution))
+    std::vector<std::size_t> last_columns;
+    if (!detail::banded_solve<Real>(rows.size(), lower, upper, band, solution, last_columns))
       gapless::detail::fail(std::string(name) + ": the collocation system is singular for these " +
                             std::to_string(n) + " knots");
 
