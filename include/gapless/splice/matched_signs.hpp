@@ -184,12 +184,12 @@ all_signs match_signs(const clip<Real>& take, std::span<const sign_template<Real
   const auto chosen_trunk = markers::trunk_markers(take, o.trunk);
   std::string trunk_list;
   for (index_type m : chosen_trunk) trunk_list += (trunk_list.empty() ? "" : ", ") + take.marker_name(m);
-  std::vector<index_type> trunk;
-  {
-    const Eigen::Matrix3Xd means = detail::mean_positions(take, chosen_trunk, 0, n);
-    for (std::size_t i = 0; i < chosen_trunk.size(); ++i)
-      if (means.col(index_type(i)).allFinite()) trunk.push_back(chosen_trunk[i]);
-  }
+  // usable[i]: chosen_trunk[i] is valid in the sentence and in every template so far; the
+  // mean positions of every chosen trunk marker over each take (NaN where absent or invalid).
+  const Eigen::Matrix3Xd sentence_means = detail::mean_positions(take, chosen_trunk, 0, n);
+  std::vector<bool> usable(chosen_trunk.size());
+  for (std::size_t i = 0; i < chosen_trunk.size(); ++i) usable[i] = sentence_means.col(index_type(i)).allFinite();
+  std::vector<Eigen::Matrix3Xd> template_means;
   auto label = [&](std::size_t k) { return "template " + std::to_string(k + 1) + " (" + glosses[k].name + ")"; };
   for (std::size_t k = 0; k < glosses.size(); ++k) {
     const auto& ex = glosses[k].example;
@@ -204,15 +204,21 @@ all_signs match_signs(const clip<Real>& take, std::span<const sign_template<Real
     for (const auto& hand : out.hands)
       expects(ex.take.find_marker(hand).has_value(),
               [&] { return "match_signs: " + label(k) + " has no hand marker " + hand + " (the sentence's hands)"; });
-    std::erase_if(trunk, [&](index_type m) {
-      const auto t = ex.take.find_marker(take.marker_name(m));
-      return !t || !detail::mean_positions(ex.take, {*t}, 0, ex.take.frames()).allFinite();
-    });
-    expects(!trunk.empty(), [&] {
-      return "match_signs: no trunk marker (" + trunk_list + ") is valid in the sentence and in " + label(k);
-    });
+    Eigen::Matrix3Xd means = Eigen::Matrix3Xd::Constant(3, index_type(chosen_trunk.size()), std::nan(""));
+    std::vector<index_type> found_columns, found_markers;
+    for (std::size_t i = 0; i < chosen_trunk.size(); ++i)
+      if (const auto t = ex.take.find_marker(take.marker_name(chosen_trunk[i])))
+        found_columns.push_back(index_type(i)), found_markers.push_back(*t);
+    means(Eigen::all, found_columns) = detail::mean_positions(ex.take, found_markers, 0, ex.take.frames());
+    bool any = false;
+    for (std::size_t i = 0; i < chosen_trunk.size(); ++i) any |= usable[i] = usable[i] && means.col(index_type(i)).allFinite();
+    expects(any, [&] { return "match_signs: no trunk marker (" + trunk_list + ") is valid in the sentence and in " + label(k); });
+    template_means.push_back(std::move(means));
   }
-  const Eigen::Matrix3Xd trunk_means = detail::mean_positions(take, trunk, 0, n);
+  std::vector<index_type> trunk, trunk_columns; // the trunk markers used, and their columns of the means
+  for (std::size_t i = 0; i < chosen_trunk.size(); ++i)
+    if (usable[i]) trunk.push_back(chosen_trunk[i]), trunk_columns.push_back(index_type(i));
+  const Eigen::Matrix3Xd trunk_means = sentence_means(Eigen::all, trunk_columns);
   const Eigen::MatrixXd f = detail::with_velocity(detail::hands_on_trunk(take, choice.markers, trunk, trunk_means, 0.0, vertical),
                                                   take.rate(), o.velocity_s, half);
 
@@ -230,10 +236,13 @@ all_signs match_signs(const clip<Real>& take, std::span<const sign_template<Real
     std::vector<index_type> th, tt;
     for (const auto& hand : out.hands) th.push_back(*ex.take.find_marker(hand));
     for (index_type m : trunk) tt.push_back(*ex.take.find_marker(take.marker_name(m)));
-    const Eigen::Matrix3Xd tm = detail::mean_positions(ex.take, tt, 0, ex.take.frames());
+    const Eigen::Matrix3Xd tm = template_means[k](Eigen::all, trunk_columns);
     const double turn = detail::vertical_turn(trunk_means, tm, vertical).angle;
-    prepared p{detail::with_velocity(detail::hands_on_trunk(ex.take, th, tt, tm, turn, vertical), take.rate(), o.velocity_s, half)
-                   .middleCols(ex.begin, ex.end - ex.begin),
+    // The sign's rows and the `half` either side its velocity differences read, no more.
+    const index_type from = std::max<index_type>(0, ex.begin - half), to = std::min(ex.take.frames(), ex.end + half);
+    prepared p{detail::with_velocity(detail::hands_on_trunk(ex.take.sub_clip(from, to), th, tt, tm, turn, vertical), take.rate(),
+                                     o.velocity_s, half)
+                   .middleCols(ex.begin - from, ex.end - ex.begin),
                {}, {}, states};
     const Eigen::Index rows = p.g.cols();
     for (index_type h = 0; h < hands; ++h) {
