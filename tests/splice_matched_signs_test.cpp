@@ -165,7 +165,7 @@ TEST_CASE("match_signs on the real sign-language take M1_02_v2_gest1_sample0") {
   const auto rec = c3d::read(testing::real_data_dir() / "M1_02_v2_gest1_sample0.c3d");
   const auto& take = rec.points;
   // Its one sign (frames 1098–1259, find_sign_boundaries) as the template, the template take
-  // turned 40° and moved: 120 Hz, finger markers with gaps, the hands chosen by name.
+  // turned 40° and moved: 120 Hz, 83 markers with fingers, no gaps, the hand markers chosen by name.
   const auto b = splice::find_sign_boundaries(take);
   geometry::rigid_transform<double> move;
   move.rotation = Eigen::AngleAxisd(-0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
